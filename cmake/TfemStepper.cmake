@@ -1,0 +1,32 @@
+# tfem_add_stepper(<target> MODEL <file.toml> K <k> QUADRATURE <rule>)
+#
+# Generates the cG(k) stepper header for a model at build time and makes it
+# available as the INTERFACE library <target>: link it and
+# `#include "<target>.hpp"`. The header is regenerated when the model file or
+# the generator changes. Needs TFEM_EXECUTABLE (set by tfem's CMakeLists, or
+# point it at an installed `tfem`).
+function(tfem_add_stepper target)
+  cmake_parse_arguments(ARG "" "MODEL;K;QUADRATURE" "" ${ARGN})
+  if(NOT ARG_MODEL OR NOT ARG_K OR NOT ARG_QUADRATURE)
+    message(FATAL_ERROR "tfem_add_stepper(${target}): MODEL, K and QUADRATURE are required")
+  endif()
+  get_filename_component(model "${ARG_MODEL}" ABSOLUTE)
+  set(dir "${CMAKE_CURRENT_BINARY_DIR}/tfem_generated/${target}")
+  set(header "${dir}/${target}.hpp")
+  set(deps "${model}")
+  if(TARGET tfem)
+    list(APPEND deps tfem)
+  endif()
+  add_custom_command(
+    OUTPUT "${header}"
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${dir}"
+    COMMAND ${TFEM_EXECUTABLE} gen "${model}" --k ${ARG_K} --quadrature ${ARG_QUADRATURE} -o "${header}"
+    DEPENDS ${deps}
+    COMMENT "tfem: generating ${target}.hpp (cG(${ARG_K}), ${ARG_QUADRATURE}) from ${ARG_MODEL}"
+    VERBATIM)
+  add_custom_target(${target}_header DEPENDS "${header}")
+  add_library(${target} INTERFACE)
+  add_dependencies(${target} ${target}_header)
+  target_include_directories(${target} INTERFACE "${dir}")
+  target_link_libraries(${target} INTERFACE tfem_runtime)
+endfunction()

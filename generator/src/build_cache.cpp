@@ -1,0 +1,133 @@
+#include "build_cache.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#ifndef TFEM_SOURCE_RUNTIME_DIR
+#define TFEM_SOURCE_RUNTIME_DIR "runtime"
+#endif
+#ifndef TFEM_EIGEN_INCLUDE_DIR
+#define TFEM_EIGEN_INCLUDE_DIR "/usr/include/eigen3"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace tfem {
+
+std::uint64_t fnv1a(const std::string& data, std::uint64_t h) {
+  for (unsigned char c : data) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string runtime_dir() {
+  if (const char* e = std::getenv("TFEM_RUNTIME_DIR")) return e;
+  return TFEM_SOURCE_RUNTIME_DIR;
+}
+
+std::string cache_dir() {
+  if (const char* e = std::getenv("TFEM_CACHE_DIR")) return e;
+  if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/tfem";
+  if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/tfem";
+  return (fs::temp_directory_path() / "tfem-cache").string();
+}
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string() + " (set TFEM_RUNTIME_DIR to the runtime/ folder)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void spit(const fs::path& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary);
+  out << s;
+  if (!out) throw std::runtime_error("cannot write " + p.string());
+}
+
+// Runs argv without a shell (no quoting problems), capturing stdout+stderr.
+int run_capture(const std::vector<std::string>& argv, std::string& output) {
+  int pipefd[2];
+  if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    dup2(pipefd[1], 1);
+    dup2(pipefd[1], 2);
+    close(pipefd[0]);
+    close(pipefd[1]);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::perror(("cannot run " + argv[0]).c_str());
+    _exit(127);
+  }
+  close(pipefd[1]);
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(pipefd[0], buf, sizeof buf)) > 0) output.append(buf, static_cast<std::size_t>(n));
+  close(pipefd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+}  // namespace
+
+compiled_runner build_runner(const std::string& header_text, const std::string& ns, bool verbose) {
+  const fs::path rt = runtime_dir();
+  const char* cxx_env = std::getenv("CXX");
+  const std::string cxx = cxx_env && *cxx_env ? cxx_env : "c++";
+  // -O2 without -march=native: the same trajectory on every x86-64 machine (no FMA contraction).
+  std::vector<std::string> flags = {"-std=c++17", "-O2", "-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR,
+                                    "-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"};
+  std::string content = header_text;
+  for (const auto* f : {"tfem/cg_stepper.hpp", "tfem/integrate.hpp", "tfem/newton.hpp", "tfem/observers.hpp",
+                        "tfem/run_main.hpp", "runner/runner.cpp"})
+    content += slurp(rt / f);
+  std::string cmdline = cxx;
+  for (const auto& f : flags) cmdline += " " + f;
+  content += cmdline;
+  char key[17];
+  std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a(content)));
+
+  const fs::path dir = fs::path(cache_dir()) / (ns.substr(ns.rfind(':') + 1) + "-" + key);
+  compiled_runner r;
+  r.executable = (dir / "runner").string();
+  if (fs::exists(r.executable)) {
+    r.cached = true;
+    return r;
+  }
+  fs::create_directories(dir);
+  spit(dir / "scheme.hpp", header_text);
+  if (verbose) std::fprintf(stderr, "tfem: compiling %s (once; cached in %s)\n", ns.c_str(), dir.c_str());
+  const std::string tmp = (dir / ("runner.tmp." + std::to_string(getpid()))).string();
+  std::vector<std::string> argv = {cxx};
+  argv.insert(argv.end(), flags.begin(), flags.end());
+  argv.insert(argv.end(), {"-I", dir.string(), (rt / "runner/runner.cpp").string(), "-o", tmp});
+  std::string out;
+  const int rc = run_capture(argv, out);
+  if (rc != 0) {
+    fs::remove(tmp);
+    throw std::runtime_error("compiling the generated stepper failed (" + cmdline + "):\n" + out);
+  }
+  fs::rename(tmp, r.executable);  // atomic: a concurrent run never sees half a binary
+  return r;
+}
+
+}  // namespace tfem

@@ -1,0 +1,174 @@
+#include "derive.hpp"
+
+#include <set>
+#include <sstream>
+
+namespace tfem {
+namespace {
+
+using GiNaC::ex;
+
+// The functions the expression syntax allows (docs/model-format.md); each has a
+// C++ counterpart in the emitter.
+const std::set<std::string>& allowed_functions() {
+  static const std::set<std::string> f = {"sin",  "cos",  "tan",  "exp",  "log", "sinh",
+                                          "cosh", "tanh", "asin", "acos", "atan"};
+  return f;
+}
+
+class expression_reader {
+ public:
+  expression_reader(const model& m, GiNaC::symtab table) : m_(m), table_(std::move(table)) {}
+
+  // Parses `text` (at `key` in the model file); only names in `allowed` may appear.
+  ex parse(const std::string& text, const std::string& key, const std::set<std::string>& allowed,
+           const std::string& allowed_what) const {
+    GiNaC::symtab t;
+    for (const auto& kv : table_)
+      if (allowed.count(kv.first) || kv.first == "pi") t.insert(kv);
+    ex e;
+    try {
+      GiNaC::parser reader(t, true);
+      e = reader(text);
+    } catch (const std::exception& err) {
+      // Strict parsing failed: find out whether an unknown name is the reason.
+      try {
+        GiNaC::parser loose(t, false);
+        loose(text);
+        for (const auto& kv : loose.get_syms())
+          if (!t.count(kv.first)) {
+            std::string why = table_.count(kv.first)
+                                  ? "'" + kv.first + "' may not appear here (only " + allowed_what + ")"
+                                  : "unknown name '" + kv.first + "' (not a declared coordinate, momentum or parameter)";
+            throw input_error(m_.file, key, why);
+          }
+      } catch (const input_error&) {
+        throw;
+      } catch (const std::exception&) {
+      }
+      std::string why = err.what();
+      why = why.substr(0, why.find('\n'));
+      if (why.rfind("GiNaC: ", 0) == 0) why = why.substr(7);
+      throw input_error(m_.file, key, "cannot parse expression '" + text + "': " + why);
+    }
+    check(e, key);
+    return e;
+  }
+
+ private:
+  void check(const ex& e, const std::string& key) const {
+    if (GiNaC::is_a<GiNaC::function>(e)) {
+      const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+      if (!allowed_functions().count(name) && name != "sqrt")
+        throw input_error(m_.file, key, "function '" + name + "' is not supported (allowed: sin cos tan exp log sqrt sinh cosh tanh asin acos atan)");
+    } else if (GiNaC::is_a<GiNaC::numeric>(e)) {
+      if (!GiNaC::ex_to<GiNaC::numeric>(e).is_real())
+        throw input_error(m_.file, key, "complex numbers are not supported");
+    } else if (GiNaC::is_a<GiNaC::constant>(e)) {
+      if (!e.is_equal(GiNaC::Pi))
+        throw input_error(m_.file, key, "the only constant allowed is pi");
+    } else if (!GiNaC::is_a<GiNaC::symbol>(e) && !GiNaC::is_a<GiNaC::add>(e) &&
+               !GiNaC::is_a<GiNaC::mul>(e) && !GiNaC::is_a<GiNaC::power>(e)) {
+      throw input_error(m_.file, key, "unsupported construct in expression");
+    }
+    for (std::size_t i = 0; i < e.nops(); ++i) check(e.op(i), key);
+  }
+
+  const model& m_;
+  GiNaC::symtab table_;
+};
+
+ex_vector diff_all(const ex& f, const std::vector<GiNaC::symbol>& by) {
+  ex_vector out;
+  for (const auto& s : by) out.push_back(f.diff(s));
+  return out;
+}
+
+}  // namespace
+
+bool all_zero(const ex_matrix& m) {
+  for (const auto& row : m)
+    for (const auto& e : row)
+      if (!e.is_zero()) return false;
+  return true;
+}
+
+derived_model derive(const model& m) {
+  derived_model d;
+  d.source = m;
+  d.n = m.ndof();
+  GiNaC::symtab table;
+  table["pi"] = GiNaC::Pi;
+  std::set<std::string> qs, ps, pars;
+  for (const auto& s : m.q_names) { d.q.emplace_back(s); table[s] = d.q.back(); qs.insert(s); }
+  for (const auto& s : m.p_names) { d.p.emplace_back(s); table[s] = d.p.back(); ps.insert(s); }
+  for (const auto& par : m.parameters) {
+    d.params.emplace_back(par.name);
+    table[par.name] = d.params.back();
+    pars.insert(par.name);
+  }
+  expression_reader reader(m, table);
+  std::set<std::string> all = qs;
+  all.insert(ps.begin(), ps.end());
+  all.insert(pars.begin(), pars.end());
+  std::set<std::string> q_and_pars = qs;
+  q_and_pars.insert(pars.begin(), pars.end());
+
+  std::vector<GiNaC::symbol> z = d.q;
+  z.insert(z.end(), d.p.begin(), d.p.end());
+
+  if (!d.natural()) {
+    d.H = reader.parse(m.hamiltonian, "hamiltonian", all, "coordinates, momenta and parameters");
+    bool has_p = false;
+    for (const auto& s : d.p) has_p = has_p || d.H.has(s);
+    if (!has_p)
+      throw input_error(m.file, "hamiltonian", "H does not depend on any momentum, so dq/dt = dH/dp = 0; this is not a Hamiltonian system in q and p");
+    d.grad = diff_all(d.H, z);
+    for (const auto& g : d.grad) d.hess.push_back(diff_all(g, z));
+  } else {
+    const std::string why = "coordinates and parameters: M(q) and V(q) do not depend on the momenta";
+    for (std::size_t i = 0; i < d.n; ++i) {
+      ex_vector row;
+      for (std::size_t j = 0; j < d.n; ++j) {
+        const std::string key = "[natural] mass_matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]";
+        row.push_back(reader.parse(m.mass_matrix[i][j], key, q_and_pars, why));
+      }
+      d.M.push_back(row);
+    }
+    for (std::size_t i = 0; i < d.n; ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (!(d.M[i][j] - d.M[j][i]).expand().is_zero())
+          throw input_error(m.file, "[natural] mass_matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+                            "the mass matrix must be symmetric, but this entry differs from [" +
+                                std::to_string(j) + "][" + std::to_string(i) + "]");
+    d.V = reader.parse(m.potential, "[natural] potential", q_and_pars, why);
+    for (std::size_t i = 0; i < d.n; ++i) {
+      ex_matrix dMi(d.n, ex_vector(d.n));
+      for (std::size_t r = 0; r < d.n; ++r)
+        for (std::size_t c = 0; c < d.n; ++c) dMi[r][c] = d.M[r][c].diff(d.q[i]);
+      d.dM.push_back(dMi);
+    }
+    d.d2M.assign(d.n, std::vector<ex_matrix>(d.n));
+    for (std::size_t i = 0; i < d.n; ++i)
+      for (std::size_t j = 0; j < d.n; ++j) {
+        ex_matrix m2(d.n, ex_vector(d.n));
+        for (std::size_t r = 0; r < d.n; ++r)
+          for (std::size_t c = 0; c < d.n; ++c) m2[r][c] = d.dM[i][r][c].diff(d.q[j]);
+        d.d2M[i][j] = m2;
+      }
+    d.dV = diff_all(d.V, d.q);
+    for (const auto& g : d.dV) d.d2V.push_back(diff_all(g, d.q));
+  }
+
+  for (std::size_t i = 0; i < m.invariants.size(); ++i)
+    d.invariants.push_back(reader.parse(m.invariants[i].text, "[invariants] " + m.invariants[i].name, all,
+                                        "coordinates, momenta and parameters"));
+  const std::string init_why = "parameters and pi: initial values are numbers";
+  for (std::size_t i = 0; i < d.n; ++i)
+    d.initial.push_back(reader.parse(m.initial_q[i], "[initial] q[" + std::to_string(i) + "]", pars, init_why));
+  for (std::size_t i = 0; i < d.n; ++i)
+    d.initial.push_back(reader.parse(m.initial_p[i], "[initial] p[" + std::to_string(i) + "]", pars, init_why));
+  return d;
+}
+
+}  // namespace tfem

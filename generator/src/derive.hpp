@@ -1,0 +1,48 @@
+// Stage 2 of the generator: parse the model's expressions with GiNaC and
+// derive what the schemes need: grad H and its Hessian (Hamiltonian form), or
+// M(q), V(q) and their q-derivatives (natural form, never inverting M
+// symbolically so that models with many degrees of freedom do not swell).
+#pragma once
+#include <ginac/ginac.h>
+
+#include <vector>
+
+#include "model.hpp"
+
+namespace tfem {
+
+using ex_vector = std::vector<GiNaC::ex>;
+using ex_matrix = std::vector<ex_vector>;
+
+struct derived_model {
+  model source;
+  std::vector<GiNaC::symbol> q, p, params;  // same order as in the model file
+  std::size_t n = 0;                         // degrees of freedom
+
+  // Hamiltonian form: H, grad H = (dH/dq, dH/dp) and the Hessian (2n x 2n).
+  GiNaC::ex H;
+  ex_vector grad;
+  ex_matrix hess;
+
+  // Natural form: H = 1/2 p' M(q)^-1 p + V(q).
+  ex_matrix M;                 // n x n
+  std::vector<ex_matrix> dM;   // dM[i] = dM/dq_i
+  std::vector<std::vector<ex_matrix>> d2M;  // d2M[i][j] = d2M/dq_i dq_j
+  GiNaC::ex V;
+  ex_vector dV;
+  ex_matrix d2V;
+
+  std::vector<GiNaC::ex> invariants;  // same order as source.invariants
+  ex_vector initial;                  // 2n values: q then p, in parameters and pi
+
+  bool natural() const { return source.form == dynamics_form::natural; }
+};
+
+// Throws input_error naming the file, the key and the reason (unknown names,
+// unsupported functions, momenta inside a natural system's M or V, ...).
+derived_model derive(const model& m);
+
+// True if every entry of the matrix is identically zero.
+bool all_zero(const ex_matrix& m);
+
+}  // namespace tfem

@@ -1,0 +1,209 @@
+// tfem: model file -> generated cG(k) stepper -> run.
+//   tfem run [MODEL] [--k K] [--quadrature Q] [--h H] [--T T] [--out DIR]
+//   tfem gen MODEL [--k K] [--quadrature Q] -o FILE
+//   tfem tableau --k K --quadrature Q [--json]
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "build_cache.hpp"
+#include "pipeline.hpp"
+
+#ifndef TFEM_SOURCE_DIR
+#define TFEM_SOURCE_DIR "."
+#endif
+
+namespace {
+
+using namespace tfem;
+
+struct scheme_choice {
+  std::optional<int> k;
+  std::string quadrature;
+};
+
+// Command line first, then the model's [scene], then the documented defaults
+// (k = 1, quadrature gauss:k).
+void resolve(const model& m, scheme_choice& c, int& k, quadrature_spec& q) {
+  k = c.k ? *c.k : (m.defaults.k ? *m.defaults.k : 1);
+  std::string qt = !c.quadrature.empty() ? c.quadrature
+                   : m.defaults.quadrature ? *m.defaults.quadrature
+                                           : "gauss:" + std::to_string(k);
+  try {
+    q = parse_quadrature(qt);
+  } catch (const std::invalid_argument& e) {
+    const std::string key = !c.quadrature.empty() ? "--quadrature" : "[scene] quadrature";
+    throw std::invalid_argument((c.quadrature.empty() ? m.file + ": " : std::string()) + key + ": " + e.what());
+  }
+  if (!c.k && m.defaults.k && (*m.defaults.k < 1 || *m.defaults.k > max_k))
+    throw std::invalid_argument(m.file + ": [scene] k: must be between 1 and " + std::to_string(max_k) + " (got " +
+                                std::to_string(*m.defaults.k) + ")");
+}
+
+int fail(const std::string& msg) {
+  std::fprintf(stderr, "tfem: error: %s\n", msg.c_str());
+  return 2;
+}
+
+std::string format_exact(const GiNaC::ex& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+int cmd_tableau(int k, const std::string& quad, bool json) {
+  const quadrature_spec q = parse_quadrature(quad);
+  check_scheme_request(k, q);
+  const scheme_tables s = assemble(k, make_rule(q));
+  const rk_tableau t = tableau(s);
+  const std::size_t n = t.c.size();
+  if (json) {
+    nlohmann::json j;
+    j["k"] = k;
+    j["quadrature"] = q.name();
+    for (std::size_t i = 0; i < n; ++i) {
+      j["c"].push_back(to_double(t.c[i]));
+      j["b"].push_back(to_double(t.b[i]));
+      std::vector<double> row;
+      for (std::size_t jj = 0; jj < n; ++jj) row.push_back(to_double(t.a[i][jj]));
+      j["A"].push_back(row);
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("Runge-Kutta tableau of cG(%d) with %s quadrature (%zu stages), eqs. (A.1)-(A.3):\n", k, q.name().c_str(), n);
+  const bool exact = s.rule.closed_form;
+  for (int pass = exact ? 0 : 1; pass < 2; ++pass) {
+    std::printf("\n%s:\n", pass == 0 ? "exact" : "double");
+    auto cell = [&](const GiNaC::ex& e) {
+      if (pass == 0) return format_exact(e);
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", to_double(e));
+      return std::string(buf);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      std::string line = cell(t.c[i]) + " |";
+      for (std::size_t j = 0; j < n; ++j) line += " " + cell(t.a[i][j]);
+      std::printf("  %s\n", line.c_str());
+    }
+    std::string line = "  b:";
+    for (std::size_t j = 0; j < n; ++j) line += " " + cell(t.b[j]);
+    std::printf("%s\n", line.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tfem: energy-conserving cG(k) time finite element steppers from a model file"};
+  app.require_subcommand(0, 1);
+
+  std::string model_path;
+  scheme_choice choice;
+  int k_opt = 0;
+  std::string out_file, label;
+  auto* gen = app.add_subcommand("gen", "write the generated stepper header for a model");
+  gen->add_option("model", model_path, "model file (TOML)")->required();
+  gen->add_option("--k", k_opt, "polynomial degree k >= 1 (default: [scene] k, else 1)");
+  gen->add_option("--quadrature", choice.quadrature, "gauss:N, midpoint or trapezoidal (default: [scene], else gauss:k)");
+  gen->add_option("-o,--output", out_file, "header file to write")->required();
+  gen->add_option("--source-label", label, "how the banner names the model file (default: the path as given)");
+
+  double h = NAN, T = NAN;
+  std::string out_dir = "tfem-out";
+  int max_iter = 0;
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "generate, compile (cached) and run a model's scene");
+  run->add_option("model", model_path, "model file (default: the double pendulum of paper section 5.2)");
+  run->add_option("--k", k_opt, "polynomial degree k >= 1");
+  run->add_option("--quadrature", choice.quadrature, "gauss:N, midpoint or trapezoidal");
+  run->add_option("--h", h, "time step");
+  run->add_option("--T", T, "end time");
+  run->add_option("--out", out_dir, "output directory for trajectory.csv and summary.json (default: tfem-out)");
+  run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
+  run->add_flag("--quiet", quiet, "print only errors");
+
+  int tk = 1;
+  std::string tquad;
+  bool json = false;
+  auto* tab = app.add_subcommand("tableau", "print the Runge-Kutta tableau that cG(k) with a quadrature amounts to");
+  tab->add_option("--k", tk, "polynomial degree k >= 1")->required();
+  tab->add_option("--quadrature", tquad, "gauss:N, midpoint or trapezoidal")->required();
+  tab->add_flag("--json", json, "print {\"c\": [...], \"A\": [[...]], \"b\": [...]} as doubles");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (k_opt != 0 || (gen->count("--k") + run->count("--k")) > 0) choice.k = k_opt;
+
+  try {
+    if (*tab) return cmd_tableau(tk, tquad, json);
+    const bool running = *run || app.get_subcommands().empty();
+    if (running && model_path.empty()) model_path = std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml";
+    if (model_path.empty()) {
+      std::cout << app.help();
+      return 2;
+    }
+    const model m = read_model_file(model_path);
+    int k;
+    quadrature_spec q;
+    resolve(m, choice, k, q);
+    const generated_scheme g = generate(m, k, q, label.empty() ? model_path : label);
+
+    if (*gen) {
+      std::ofstream out(out_file, std::ios::binary);
+      out << g.header;
+      out.close();
+      if (!out) return fail(out_file + ": cannot write the header");
+      std::fprintf(stderr, "tfem: wrote %s (%s, cG(%d), %s, form: full z = (q, p) system, Table V)\n", out_file.c_str(),
+                   g.namespace_name.c_str(), k, q.name().c_str());
+      return 0;
+    }
+
+    // run
+    if (std::isnan(h)) {
+      if (!m.defaults.h) return fail(m.file + ": [scene] h: missing; give --h");
+      h = *m.defaults.h;
+    }
+    if (std::isnan(T)) {
+      if (!m.defaults.T) return fail(m.file + ": [scene] T: missing; give --T");
+      T = *m.defaults.T;
+    }
+    if (!(h > 0) || !std::isfinite(h)) return fail("--h: the time step must be a positive finite number");
+    if (!(T >= 0) || !std::isfinite(T)) return fail("--T: the end time must be a finite number >= 0");
+    if (T / h > 1e10) return fail("--h/--T: more than 1e10 steps requested");
+    if (max_iter < 0) return fail("--max-iterations: must be >= 1");
+    const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
+    std::vector<std::string> args = {r.executable, "--h", std::to_string(0), "--T", "0", "--out", out_dir};
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", h);
+    args[2] = buf;
+    std::snprintf(buf, sizeof buf, "%.17g", T);
+    args[4] = buf;
+    if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
+    if (quiet) args.push_back("--quiet");
+    std::vector<char*> cargs;
+    for (auto& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    execv(cargs[0], cargs.data());
+    return fail("cannot run " + r.executable + ": " + std::strerror(errno));
+  } catch (const input_error& e) {
+    return fail(e.what());
+  } catch (const std::invalid_argument& e) {
+    return fail(e.what());
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+}

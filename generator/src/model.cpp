@@ -1,0 +1,263 @@
+#include "model.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+namespace tfem {
+namespace {
+
+const char* type_name(const toml::value& v) {
+  switch (v.type()) {
+    case toml::value_t::boolean: return "a boolean";
+    case toml::value_t::integer: return "an integer";
+    case toml::value_t::floating: return "a float";
+    case toml::value_t::string: return "a string";
+    case toml::value_t::array: return "an array";
+    case toml::value_t::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+// Names become C++ identifiers in generated code and GiNaC symbols, so they are
+// restricted; the reserved ones would clash with the emitter's own locals,
+// temporaries (t_0, t_1, ...) or with the function names of the expression syntax.
+bool is_reserved(const std::string& s) {
+  static const std::set<std::string> reserved = {
+      "pi", "Pi", "I", "Euler", "Catalan", "sin", "cos", "tan", "exp", "log", "sqrt", "sinh",
+      "cosh", "tanh", "asin", "acos", "atan", "abs", "std", "P", "z", "d", "h", "R", "K",
+      // C++ keywords that fit the identifier pattern
+      "alignas", "alignof", "and", "asm", "auto", "bool", "break", "case", "catch", "char",
+      "class", "const", "constexpr", "continue", "default", "delete", "do", "double", "else",
+      "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if",
+      "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "nullptr",
+      "operator", "or", "private", "protected", "public", "register", "return", "short",
+      "signed", "sizeof", "static", "struct", "switch", "template", "this", "throw", "true",
+      "try", "typedef", "typename", "union", "unsigned", "using", "virtual", "void",
+      "volatile", "while", "xor"};
+  static const std::regex temp_name("t_[0-9]+");
+  return reserved.count(s) > 0 || std::regex_match(s, temp_name) || s.back() == '_';
+}
+
+class reader {
+ public:
+  explicit reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw input_error(file_, key, reason);
+  }
+
+  const toml::value* find(const toml::value& table, const std::string& key) const {
+    const auto& t = table.as_table();
+    auto it = t.find(key);
+    return it == t.end() ? nullptr : &it->second;
+  }
+
+  void only_keys(const toml::value& table, const std::string& where,
+                 const std::set<std::string>& allowed) const {
+    for (const auto& kv : table.as_table()) {
+      if (!allowed.count(kv.first)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(where.empty() ? kv.first : where + " " + kv.first,
+             "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  std::string string_at(const toml::value& v, const std::string& key) const {
+    if (!v.is_string()) fail(key, std::string("expected a string, got ") + type_name(v));
+    std::string s = v.as_string().str;
+    if (s.find_first_not_of(" \t\r\n") == std::string::npos) fail(key, "empty expression");
+    return s;
+  }
+
+  double number_at(const toml::value& v, const std::string& key) const {
+    double x;
+    if (v.is_integer()) x = static_cast<double>(v.as_integer());
+    else if (v.is_floating()) x = v.as_floating();
+    else fail(key, std::string("expected a number, got ") + type_name(v));
+    if (!std::isfinite(x)) fail(key, "expected a finite number");
+    return x;
+  }
+
+  std::vector<std::string> string_array(const toml::value& v, const std::string& key) const {
+    if (!v.is_array()) fail(key, std::string("expected an array of strings, got ") + type_name(v));
+    std::vector<std::string> out;
+    std::size_t i = 0;
+    for (const auto& e : v.as_array())
+      out.push_back(string_at(e, key + "[" + std::to_string(i++) + "]"));
+    return out;
+  }
+
+  void check_identifier(const std::string& s, const std::string& key) const {
+    static const std::regex ident("[A-Za-z][A-Za-z0-9_]*");
+    if (!std::regex_match(s, ident))
+      fail(key, "'" + s + "' is not a valid name (letters, digits and _, starting with a letter)");
+    if (is_reserved(s)) fail(key, "'" + s + "' is a reserved name");
+  }
+
+  model read(const toml::value& root) const {
+    model m;
+    m.file = file_;
+    only_keys(root, "", {"name", "title", "hamiltonian", "parameters", "coordinates", "natural",
+                         "invariants", "initial", "scene"});
+
+    const toml::value* name = find(root, "name");
+    if (!name) fail("name", "missing (the model's name, [a-z][a-z0-9_]*)");
+    m.name = string_at(*name, "name");
+    static const std::regex name_re("[a-z][a-z0-9_]*");
+    if (!std::regex_match(m.name, name_re))
+      fail("name", "'" + m.name + "' must match [a-z][a-z0-9_]*");
+    if (const auto* t = find(root, "title")) m.title = string_at(*t, "title");
+
+    std::set<std::string> taken;
+    auto claim = [&](const std::string& s, const std::string& key) {
+      check_identifier(s, key);
+      if (!taken.insert(s).second) fail(key, "'" + s + "' is declared twice");
+    };
+
+    if (const auto* params = find(root, "parameters")) {
+      if (!params->is_table()) fail("parameters", "expected a table");
+      // toml11 keeps tables unordered; sort by name so that generated code is reproducible.
+      std::map<std::string, const toml::value*> sorted;
+      for (const auto& kv : params->as_table()) sorted[kv.first] = &kv.second;
+      for (const auto& kv : sorted) {
+        const std::string key = "[parameters] " + kv.first;
+        claim(kv.first, key);
+        m.parameters.push_back({kv.first, number_at(*kv.second, key)});
+      }
+    }
+
+    const toml::value* coords = find(root, "coordinates");
+    if (!coords) fail("[coordinates]", "missing (q = [...], p = [...])");
+    if (!coords->is_table()) fail("[coordinates]", "expected a table");
+    only_keys(*coords, "[coordinates]", {"q", "p"});
+    const auto* q = find(*coords, "q");
+    const auto* p = find(*coords, "p");
+    if (!q) fail("[coordinates] q", "missing");
+    if (!p) fail("[coordinates] p", "missing (H needs the conjugate momenta)");
+    m.q_names = string_array(*q, "[coordinates] q");
+    m.p_names = string_array(*p, "[coordinates] p");
+    if (m.q_names.empty()) fail("[coordinates] q", "needs at least one coordinate");
+    if (m.p_names.size() != m.q_names.size())
+      fail("[coordinates] p", "has " + std::to_string(m.p_names.size()) + " names but q has " +
+                                  std::to_string(m.q_names.size()));
+    for (std::size_t i = 0; i < m.q_names.size(); ++i)
+      claim(m.q_names[i], "[coordinates] q[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < m.p_names.size(); ++i)
+      claim(m.p_names[i], "[coordinates] p[" + std::to_string(i) + "]");
+    const std::size_t n = m.q_names.size();
+
+    const auto* ham = find(root, "hamiltonian");
+    const auto* nat = find(root, "natural");
+    if (ham && nat) fail("hamiltonian", "give either `hamiltonian` or [natural], not both");
+    if (!ham && !nat) fail("hamiltonian", "missing: give `hamiltonian = \"...\"` or a [natural] table");
+    if (ham) {
+      if (ham->is_table()) fail("hamiltonian", "expected a string; note that a top-level key must come before any [table]");
+      m.form = dynamics_form::hamiltonian;
+      m.hamiltonian = string_at(*ham, "hamiltonian");
+    } else {
+      if (!nat->is_table()) fail("[natural]", "expected a table");
+      only_keys(*nat, "[natural]", {"mass_matrix", "potential"});
+      m.form = dynamics_form::natural;
+      const auto* mm = find(*nat, "mass_matrix");
+      const auto* pot = find(*nat, "potential");
+      if (!mm) fail("[natural] mass_matrix", "missing");
+      if (!pot) fail("[natural] potential", "missing");
+      m.potential = string_at(*pot, "[natural] potential");
+      if (!mm->is_array() || mm->as_array().size() != n)
+        fail("[natural] mass_matrix", "expected " + std::to_string(n) + " rows (one per coordinate)");
+      std::size_t r = 0;
+      for (const auto& row : mm->as_array()) {
+        const std::string key = "[natural] mass_matrix[" + std::to_string(r++) + "]";
+        auto entries = string_array(row, key);
+        if (entries.size() != n)
+          fail(key, "expected " + std::to_string(n) + " entries, got " + std::to_string(entries.size()));
+        m.mass_matrix.push_back(entries);
+      }
+    }
+
+    if (const auto* inv = find(root, "invariants")) {
+      if (!inv->is_table()) fail("[invariants]", "expected a table");
+      std::map<std::string, const toml::value*> sorted;
+      for (const auto& kv : inv->as_table()) sorted[kv.first] = &kv.second;
+      for (const auto& kv : sorted) {
+        const std::string key = "[invariants] " + kv.first;
+        claim(kv.first, key);
+        if (kv.first == "H" || kv.first == "t") fail(key, "'" + kv.first + "' is a column of trajectory.csv already");
+        m.invariants.push_back({kv.first, string_at(*kv.second, key)});
+      }
+    }
+
+    const auto* init = find(root, "initial");
+    if (!init) fail("[initial]", "missing (q = [...], p = [...])");
+    if (!init->is_table()) fail("[initial]", "expected a table");
+    only_keys(*init, "[initial]", {"q", "p"});
+    const auto* iq = find(*init, "q");
+    const auto* ip = find(*init, "p");
+    if (!iq) fail("[initial] q", "missing");
+    if (!ip) fail("[initial] p", "missing");
+    m.initial_q = string_array(*iq, "[initial] q");
+    m.initial_p = string_array(*ip, "[initial] p");
+    if (m.initial_q.size() != n)
+      fail("[initial] q", "has " + std::to_string(m.initial_q.size()) + " values, expected " + std::to_string(n));
+    if (m.initial_p.size() != n)
+      fail("[initial] p", "has " + std::to_string(m.initial_p.size()) + " values, expected " + std::to_string(n));
+
+    if (const auto* sc = find(root, "scene")) {
+      if (!sc->is_table()) fail("[scene]", "expected a table");
+      only_keys(*sc, "[scene]", {"k", "quadrature", "h", "T"});
+      if (const auto* k = find(*sc, "k")) {
+        if (!k->is_integer()) fail("[scene] k", std::string("expected an integer, got ") + type_name(*k));
+        m.defaults.k = static_cast<int>(std::max<std::int64_t>(std::min<std::int64_t>(k->as_integer(), 1 << 20), -(1 << 20)));
+      }
+      if (const auto* qd = find(*sc, "quadrature")) m.defaults.quadrature = string_at(*qd, "[scene] quadrature");
+      if (const auto* h = find(*sc, "h")) m.defaults.h = number_at(*h, "[scene] h");
+      if (const auto* T = find(*sc, "T")) m.defaults.T = number_at(*T, "[scene] T");
+    }
+    return m;
+  }
+
+ private:
+  std::string file_;
+};
+
+std::string first_line(const std::string& s) {
+  std::istringstream in(s);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    out += (out.empty() ? "" : " ") + line.substr(line.find_first_not_of(" \t"));
+    if (out.size() > 160) break;
+  }
+  return out;
+}
+
+}  // namespace
+
+model read_model_string(const std::string& text, const std::string& file) {
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, file);
+  } catch (const std::exception& e) {
+    // toml11 reports a multi-line, annotated excerpt; keep it to one line.
+    throw input_error(file, "", "TOML syntax error: " + first_line(e.what()));
+  }
+  return reader(file).read(root);
+}
+
+model read_model_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw input_error(path, "", "cannot open the file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw input_error(path, "", "cannot read the file");
+  return read_model_string(ss.str(), path);
+}
+
+}  // namespace tfem

@@ -1,0 +1,31 @@
+// The generator as one call: model file -> (derived model, scheme tables) ->
+// header text. Each stage is also usable alone (model.hpp, derive.hpp,
+// scheme.hpp, emit.hpp); this file only wires them and checks the request.
+#pragma once
+#include <string>
+
+#include "derive.hpp"
+#include "emit.hpp"
+#include "scheme.hpp"
+
+namespace tfem {
+
+// Limits on what the generator accepts: beyond them equally spaced Lagrange
+// elements are badly conditioned and the emitted code grows without use.
+constexpr int max_k = 16;
+constexpr int max_gauss_points = 64;
+
+// Throws std::invalid_argument naming the option and the reason.
+void check_scheme_request(int k, const quadrature_spec& q);
+
+struct generated_scheme {
+  derived_model model;
+  scheme_tables tables;
+  std::string header;
+  std::string namespace_name;
+};
+
+// source_label names the model in the banner (the path as the user gave it).
+generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label);
+
+}  // namespace tfem

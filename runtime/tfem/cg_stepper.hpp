@@ -1,0 +1,131 @@
+// One-element stepper for a generated cG(k) scheme (docs/generated-interface.md), shaped
+// like a Boost.Odeint stepper: do_step(z, t, h) advances z over [t, t + h] in place.
+#pragma once
+#include <Eigen/Dense>
+#include <cmath>
+#include <tfem/newton.hpp>
+
+namespace tfem {
+
+template <class Scheme>
+class cg_stepper {
+ public:
+  static constexpr int n_state = Scheme::n_state;
+  static constexpr int n_unknowns = Scheme::n_unknowns;
+  static constexpr int n_nodes = Scheme::k + 1;
+
+  using scheme_type = Scheme;
+  using parameters_type = typename Scheme::parameters;
+  using state_type = Eigen::Matrix<double, n_state, 1>;
+  using value_type = double;
+  using time_type = double;
+  using order_type = int;
+  using unknowns_type = Eigen::Matrix<double, n_unknowns, 1>;  // d_2..d_{k+1}, stacked
+  using element_type = Eigen::Matrix<double, n_state, n_nodes>;  // columns z_1..z_{k+1}
+
+  // Polynomial degree of the element. There is deliberately no order(): the nodal order
+  // is 2k only with a quadrature of sufficient degree (gauss:k or better); with a
+  // cruder rule (e.g. gauss:1 for k = 2) it drops, so it is a property of the scheme.
+  static constexpr order_type degree = Scheme::k;
+
+  explicit cg_stepper(parameters_type parameters = {}, newton_options options = {})
+      : parameters_(parameters), options_(options) {}
+
+  // Advances z from t to t + h by solving (41) for d_J = z_J - z_1. On failure z is
+  // left unchanged and the report says why. t is unused: H is autonomous.
+  step_report do_step(state_type& z, time_type /*t*/, time_type h) {
+    const bool continues = has_history_ && (z.array() == last_end_.array()).all();
+    if (!continues) compensation_.setZero();
+
+    unknowns_type d;
+    if (continues) {
+      predict_by_extrapolation(z, h, d);
+    } else if (predict_by_explicit_euler(z, h, d) != 0) {
+      step_report report;
+      report.status = newton_status::singular_mass_matrix;
+      return report;
+    }
+
+    const state_type z1 = z;
+    auto residual_tangent = [&](const unknowns_type& x, unknowns_type& R,
+                                Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
+      return Scheme::residual_tangent(parameters_, z1.data(), x.data(), h, R.data(), K.data());
+    };
+    auto residual = [&](const unknowns_type& x, unknowns_type& R) {
+      return Scheme::residual(parameters_, z1.data(), x.data(), h, R.data());
+    };
+    const step_report report = newton_solve<n_unknowns>(
+        d, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_);
+    if (report.status != newton_status::converged) return report;
+
+    element_.col(0) = z1;
+    for (int J = 1; J < n_nodes; ++J) element_.col(J) = z1 + d.template segment<n_state>((J - 1) * n_state);
+
+    // z_{n+1} = z_n + d_{k+1} with Kahan compensation. Plain summation loses up to
+    // eps * |z| per step, and over 1e5+ steps that drift shows up in H before the
+    // scheme's own energy error does (exact quadrature, small h). The compensation is the
+    // part of earlier increments that did not fit into z; it is carried only while the
+    // caller passes back the state it got (otherwise it belongs to a different history).
+    // Needs IEEE arithmetic: -ffast-math may fold the compensation away.
+    const state_type y = d.template tail<n_state>() - compensation_;
+    const state_type sum = z + y;
+    compensation_ = (sum - z) - y;
+    z = sum;
+
+    last_end_ = z;
+    last_h_ = h;
+    has_history_ = true;
+    return report;
+  }
+
+  // Nodal values z_1..z_{k+1} of the last successful element (for evaluating the
+  // element polynomial (43) between nodes, e.g. in the error norm (36)).
+  const element_type& last_element() const { return element_; }
+
+  // Forgets the previous element (predictor history) and the summation compensation.
+  void reset() {
+    has_history_ = false;
+    compensation_.setZero();
+  }
+
+  const parameters_type& parameters() const { return parameters_; }
+  const newton_options& options() const { return options_; }
+
+ private:
+  // Continuing the previous element's polynomial z(alpha) = sum_I M_I(alpha) z_I (43) to
+  // the new nodes, alpha_prev = 1 + (h / h_prev) alpha_J: error O(h^{k+1}).
+  void predict_by_extrapolation(const state_type& z1, double h, unknowns_type& d) const {
+    double M[n_nodes];
+    for (int J = 1; J < n_nodes; ++J) {
+      Scheme::shape(1.0 + (h / last_h_) * Scheme::nodes[J], M);
+      state_type zJ = state_type::Zero();
+      for (int I = 0; I < n_nodes; ++I) zJ += M[I] * element_.col(I);
+      d.template segment<n_state>((J - 1) * n_state) = zJ - z1;
+    }
+  }
+
+  // First step (or after a jump): d_J = alpha_J h f(z_1), f = Jmat grad H. At d = 0 the
+  // residual is R_I = -h sum_l w_l M~_I(xi_l) f(z_1); the test functions M~_I sum to 1
+  // and the weights w_l sum to 1, so sum_I R_I = -h f(z_1) for every quadrature rule.
+  // Falls back to d = 0 if R(0) is not finite (e.g. a rule that divides by |d|).
+  int predict_by_explicit_euler(const state_type& z1, double h, unknowns_type& d) const {
+    d.setZero();
+    unknowns_type R;
+    if (int fault = Scheme::residual(parameters_, z1.data(), d.data(), h, R.data())) return fault;
+    if (!R.allFinite()) return 0;
+    state_type h_f = state_type::Zero();
+    for (int I = 0; I < Scheme::k; ++I) h_f -= R.template segment<n_state>(I * n_state);
+    for (int J = 1; J < n_nodes; ++J) d.template segment<n_state>((J - 1) * n_state) = Scheme::nodes[J] * h_f;
+    return 0;
+  }
+
+  parameters_type parameters_;
+  newton_options options_;
+  element_type element_ = element_type::Zero();
+  state_type last_end_ = state_type::Zero();
+  state_type compensation_ = state_type::Zero();
+  double last_h_ = 0.0;
+  bool has_history_ = false;
+};
+
+}  // namespace tfem

@@ -1,0 +1,120 @@
+// Integration loops in the style of Boost.Odeint: repeated do_step over a sequence of
+// time nodes, an observer called at the first node and after every successful step.
+// They stop at the first failed step and say where and why.
+#pragma once
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <string>
+#include <tfem/newton.hpp>
+
+namespace tfem {
+
+struct integrate_result {
+  newton_status status = newton_status::converged;
+  std::size_t steps = 0;              // successful steps
+  std::size_t newton_iterations = 0;  // over all steps, including a failed last one
+  double t_fail = NAN;                // start of the element that failed
+  std::size_t step_fail = 0;          // its number, counting from 1
+  step_report last;                   // report of the last step attempted
+
+  bool ok() const { return status == newton_status::converged; }
+
+  // "ok", or a one-line reason fit for an error message and for summary.json.
+  std::string message() const {
+    if (ok()) return "ok";
+    char where[96];
+    std::snprintf(where, sizeof where, "at t = %.10g (step %zu)", t_fail, step_fail);
+    char text[256];
+    switch (status) {
+      case newton_status::max_iterations:
+        std::snprintf(text, sizeof text, "Newton did not converge %s after %d iterations, residual norm %.2g",
+                      where, last.iterations, last.residual_norm);
+        break;
+      case newton_status::non_finite:
+        std::snprintf(text, sizeof text, "non-finite residual, tangent or increment %s in Newton iteration %d",
+                      where, last.iterations);
+        break;
+      case newton_status::singular_tangent:
+        std::snprintf(text, sizeof text, "singular Newton tangent %s in iteration %d", where, last.iterations);
+        break;
+      default:
+        std::snprintf(text, sizeof text, "singular mass matrix %s", where);
+        break;
+    }
+    return text;
+  }
+};
+
+namespace detail {
+// One step of the loop; false (and the failure recorded in result) if it failed.
+template <class Stepper>
+bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double h, integrate_result& result) {
+  result.last = stepper.do_step(z, t, h);
+  result.newton_iterations += static_cast<std::size_t>(result.last.iterations);
+  if (result.last.status == newton_status::converged) {
+    ++result.steps;
+    return true;
+  }
+  result.status = result.last.status;
+  result.t_fail = t;
+  result.step_fail = result.steps + 1;
+  return false;
+}
+}  // namespace detail
+
+// n steps of size h from t0; node times t_i = t0 + i h (not summed, so no drift in t).
+template <class Stepper, class Observer>
+integrate_result integrate_n_steps(Stepper& stepper, typename Stepper::state_type& z, double t0, double h,
+                                   std::size_t n, Observer&& observer) {
+  integrate_result result;
+  observer(static_cast<const typename Stepper::state_type&>(z), t0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!detail::advance(stepper, z, t0 + double(i) * h, h, result)) break;
+    observer(static_cast<const typename Stepper::state_type&>(z), t0 + double(i + 1) * h);
+  }
+  return result;
+}
+
+// Steps of size h from t0 to exactly t1. If (t1 - t0) / h is an integer to within 1e-9
+// (relative), that many steps; otherwise the whole steps that fit, then a shorter one.
+// Either way the last step is t1 - t_{n-1}, so the last element ends exactly on t1.
+template <class Stepper, class Observer>
+integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type& z, double t0, double t1,
+                                 double h, Observer&& observer) {
+  integrate_result result;
+  observer(static_cast<const typename Stepper::state_type&>(z), t0);
+  const double ratio = (t1 - t0) / h;
+  if (!(ratio > 0.0)) return result;
+  const double nearest = std::round(ratio);
+  const bool whole = std::fabs(ratio - nearest) <= 1e-9 * std::fmax(1.0, ratio);
+  const auto uniform = static_cast<std::size_t>(whole ? nearest : std::floor(ratio));
+  const std::size_t n = whole ? uniform : uniform + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = t0 + double(i) * h;
+    const double t_next = i + 1 == n ? t1 : t0 + double(i + 1) * h;
+    const double step = i + 1 == n ? t1 - t : h;  // the last element ends exactly on t1
+    if (!detail::advance(stepper, z, t, step, result)) break;
+    observer(static_cast<const typename Stepper::state_type&>(z), t_next);
+  }
+  return result;
+}
+
+// Steps between consecutive given time nodes (non-uniform meshes), h_n = t_n - t_{n-1}.
+template <class Stepper, class TimeIterator, class Observer>
+integrate_result integrate_times(Stepper& stepper, typename Stepper::state_type& z, TimeIterator times_begin,
+                                 TimeIterator times_end, Observer&& observer) {
+  integrate_result result;
+  if (times_begin == times_end) return result;
+  double t = *times_begin;
+  observer(static_cast<const typename Stepper::state_type&>(z), t);
+  for (auto it = ++times_begin; it != times_end; ++it) {
+    const double t_next = *it;
+    if (!detail::advance(stepper, z, t, t_next - t, result)) break;
+    observer(static_cast<const typename Stepper::state_type&>(z), t_next);
+    t = t_next;
+  }
+  return result;
+}
+
+}  // namespace tfem

@@ -1,0 +1,94 @@
+// Newton's method for the nonlinear system (41) of one time element: options, outcome,
+// and a solver on fixed-size Eigen types (no heap allocation).
+#pragma once
+#include <Eigen/Dense>
+#include <cfloat>
+#include <cmath>
+
+namespace tfem {
+
+struct newton_options {
+  // Upper bound on tangent evaluations (linear solves) per element; a step that needs
+  // more is reported as a failure rather than looping forever.
+  int max_iterations = 25;
+  // Increment criterion: ||dx||_inf <= increment_tol * max(1, ||z_1||_inf).
+  // The unknowns d_J = z_J - z_1 are added to z_1, so the increment is measured on the
+  // scale of the state (floored at 1 so that a state near zero does not demand the
+  // impossible); relative 1e-10 is far below any discretisation error.
+  double increment_tol = 1e-10;
+  // Residual criterion, checked at the updated point once the increment is small:
+  //   ||R||_inf <= residual_tol * ||d||_inf + 64 eps ||z_1||_inf.
+  // R = A d - h (...) has the scale of d, so the first term asks for d to be accurate to
+  // residual_tol relative to itself; this catches a small increment that comes from
+  // stagnation instead of convergence. The second term is the level at which R is pure
+  // round-off: z(xi_l) = z_1 + sum M_J d_J is rounded at eps ||z_1||, and that error
+  // reaches R multiplied by h * Lipschitz(J grad H), which Newton needs to be O(1) anyway.
+  double residual_tol = 1e-10;
+};
+
+enum class newton_status { converged, max_iterations, non_finite, singular_tangent, singular_mass_matrix };
+
+inline const char* to_string(newton_status s) {
+  switch (s) {
+    case newton_status::converged: return "converged";
+    case newton_status::max_iterations: return "max_iterations";
+    case newton_status::non_finite: return "non_finite";
+    case newton_status::singular_tangent: return "singular_tangent";
+    case newton_status::singular_mass_matrix: return "singular_mass_matrix";
+  }
+  return "unknown";
+}
+
+struct step_report {
+  newton_status status = newton_status::converged;
+  int iterations = 0;           // tangent evaluations (= linear solves)
+  double residual_norm = 0.0;   // ||R||_inf of the last residual evaluated
+  double increment_norm = 0.0;  // ||dx||_inf of the last Newton update
+};
+
+// Solves R(x) = 0 starting from x. residual_tangent(x, R, K) and residual(x, R) return 0
+// or a nonzero fault code of the generated scheme (1 = singular mass matrix).
+// state_norm = ||z_1||_inf sets the scales of both criteria (see newton_options).
+// On failure x holds the last iterate; the caller decides what to keep.
+template <int N, class ResidualTangentFn, class ResidualFn>
+step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
+                         ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
+                         const newton_options& options) {
+  using vector = Eigen::Matrix<double, N, 1>;
+  using matrix = Eigen::Matrix<double, N, N>;
+  vector R, dx;
+  matrix K;
+  Eigen::PartialPivLU<matrix> lu;
+  step_report report;
+  const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
+  const double residual_floor = 64.0 * DBL_EPSILON * state_norm;
+
+  auto fail = [&](newton_status s) { report.status = s; return report; };
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    report.iterations = iteration;
+    if (residual_tangent(x, R, K) != 0) return fail(newton_status::singular_mass_matrix);
+    report.residual_norm = R.template lpNorm<Eigen::Infinity>();
+    if (!R.allFinite() || !K.allFinite()) return fail(newton_status::non_finite);
+
+    lu.compute(K);
+    const auto pivots = lu.matrixLU().diagonal();
+    for (int i = 0; i < N; ++i)
+      if (pivots(i) == 0.0 || !std::isfinite(pivots(i))) return fail(newton_status::singular_tangent);
+    dx.noalias() = lu.solve(R);
+    if (!dx.allFinite()) return fail(newton_status::non_finite);
+    x -= dx;
+    report.increment_norm = dx.template lpNorm<Eigen::Infinity>();
+
+    if (report.increment_norm <= increment_limit) {
+      if (residual(x, R) != 0) return fail(newton_status::singular_mass_matrix);
+      report.residual_norm = R.template lpNorm<Eigen::Infinity>();
+      if (!R.allFinite()) return fail(newton_status::non_finite);
+      const double residual_limit =
+          options.residual_tol * x.template lpNorm<Eigen::Infinity>() + residual_floor;
+      if (report.residual_norm <= residual_limit) return report;  // converged
+    }
+  }
+  return fail(newton_status::max_iterations);
+}
+
+}  // namespace tfem

@@ -1,0 +1,81 @@
+// Reading model files: the shipped models parse; bad ones give one-line
+// errors that name the file, the key and the reason.
+#include <gtest/gtest.h>
+
+#include "derive.hpp"
+#include "model.hpp"
+
+namespace {
+
+const std::string good = R"(
+name = "osc"
+hamiltonian = "p^2/(2*m) + k*q^2/2"
+[parameters]
+m = 2.0
+k = 3
+[coordinates]
+q = ["q"]
+p = ["p"]
+[initial]
+q = ["1"]
+p = ["0"]
+)";
+
+// Expects derive(read(text)) to fail with a message containing every fragment.
+void expect_error(const std::string& text, std::vector<std::string> fragments) {
+  try {
+    tfem::derive(tfem::read_model_string(text, "bad.toml"));
+    ADD_FAILURE() << "no error for:\n" << text;
+  } catch (const tfem::input_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("bad.toml: ", 0), 0u) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
+    for (const auto& f : fragments) EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
+  }
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+TEST(Model, ShippedModelsParse) {
+  for (const char* f : {"pendulum.toml", "double_pendulum.toml"}) {
+    const auto m = tfem::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/" + f);
+    EXPECT_NO_THROW(tfem::derive(m)) << f;
+  }
+  const auto dp = tfem::derive(tfem::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml"));
+  EXPECT_TRUE(dp.natural());
+  EXPECT_EQ(dp.n, 2u);
+}
+
+TEST(Model, GoodModelDerives) {
+  const auto d = tfem::derive(tfem::read_model_string(good, "good.toml"));
+  ASSERT_EQ(d.grad.size(), 2u);
+  EXPECT_TRUE(d.hess[0][1].is_zero());
+  EXPECT_FALSE(d.hess[1][1].is_zero());
+}
+
+TEST(Model, BadInputNamesFileKeyAndReason) {
+  expect_error("name = \"x\"\n[coordinates\n", {"TOML syntax error"});
+  expect_error(replace(good, "k*q^2/2", "k*q^2/2 + w*q"), {"hamiltonian", "unknown name 'w'"});
+  expect_error(replace(good, "p = [\"p\"]\n[initial]", "p = [\"p\", \"r\"]\n[initial]"), {"[coordinates] p", "has 2 names but q has 1"});
+  expect_error(replace(good, "m = 2.0", "m = \"heavy\""), {"[parameters] m", "expected a number"});
+  expect_error(replace(good, "name = \"osc\"", "name = \"Osc\""), {"name", "must match"});
+  expect_error(replace(good, "hamiltonian = \"p^2/(2*m) + k*q^2/2\"", "hamiltonian = \"k*q^2/2\""), {"hamiltonian", "momentum"});
+  expect_error(replace(good, "hamiltonian = \"p^2/(2*m) + k*q^2/2\"", ""), {"hamiltonian", "missing"});
+  expect_error(replace(good, "q = [\"1\"]", "q = [\"q\"]"), {"[initial] q[0]", "may not appear here"});
+  expect_error(replace(good, "k*q^2/2", "k*zeta(q)"), {"hamiltonian"});
+  expect_error(replace(good, "k*q^2/2", "k*q^^2"), {"hamiltonian", "cannot parse"});
+  expect_error(replace(good, "[initial]", "[initial]\nr = 1"), {"[initial] r", "unknown key"});
+  expect_error(replace(good, "q = [\"q\"]", "q = [\"sin\"]"), {"[coordinates] q[0]", "reserved"});
+  expect_error(replace(good, "p = [\"0\"]", "p = []"), {"[initial] p", "expected 1"});
+  expect_error(replace(good, "k = 3", "k = 3\nm2 = inf"), {"[parameters] m2", "finite"});
+}
+
+TEST(Model, MissingFileIsAnError) {
+  EXPECT_THROW(tfem::read_model_file("/nonexistent/model.toml"), tfem::input_error);
+}
+
+}  // namespace

@@ -1,0 +1,20 @@
+# Runtime tests against a hand-written pendulum scheme (mock_pendulum_k1_midpoint.hpp).
+# Expects GTest to be found by the including project (find_package(GTest)).
+set(TFEM_MOCK_SCHEME_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/mock_pendulum_k1_midpoint.hpp)
+
+add_executable(test_runtime test_runtime.cpp)
+target_link_libraries(test_runtime PRIVATE tfem_runtime GTest::gtest_main)
+target_compile_options(test_runtime PRIVATE -Wall -Wextra)
+include(GoogleTest)
+gtest_discover_tests(test_runtime)
+
+# The runner built for the same scheme, as `tfem run` would: a smoke test of run_main.
+add_executable(tfem_runner_mock ${CMAKE_CURRENT_SOURCE_DIR}/../../runtime/runner/runner.cpp)
+target_link_libraries(tfem_runner_mock PRIVATE tfem_runtime)
+target_compile_definitions(tfem_runner_mock PRIVATE
+  TFEM_SCHEME_HEADER="${TFEM_MOCK_SCHEME_HEADER}"
+  TFEM_SCHEME=tfem_generated::pendulum_k1_midpoint::scheme)
+add_test(NAME runner_mock.runs
+         COMMAND tfem_runner_mock --h 0.1 --T 8 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/runner_mock_out)
+add_test(NAME runner_mock.rejects_bad_step COMMAND tfem_runner_mock --h -1 --T 8 --quiet)
+set_tests_properties(runner_mock.rejects_bad_step PROPERTIES WILL_FAIL TRUE)
