@@ -16,6 +16,10 @@ pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 
+if(TFEM_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(runtime)
 add_subdirectory(generator)
 
@@ -27,8 +31,13 @@ if(TFEM_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
+# Google Benchmark microbenchmarks (not tests): bench/README.md.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()
+
 if(TFEM_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)

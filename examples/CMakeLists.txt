@@ -1,1 +1,1 @@
-
+add_subdirectory(pendulum_app)

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
 #include <tfem/observers.hpp>
@@ -21,6 +22,13 @@
 #include "pendulum_k3_gauss_3.hpp"
 
 namespace {
+
+// Printed so that `ctest -R Convergence -V` (and the README) show the measured slope.
+void report_slope(double s) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::printf("fitted slope %s.%s: %.3f\n", info->test_suite_name(), info->name(), s);
+  ::testing::Test::RecordProperty("slope", std::to_string(s));
+}
 
 constexpr double T = 8.0;  // paper section 4
 
@@ -71,32 +79,35 @@ TEST(ExactSolution, MatchesInitialValuesAndEnergy) {
 
 TEST(Convergence, GaussK1IsOrder2AtTheEndPoint) {
   const double s = end_point_slope<tfem_generated::pendulum_k1_gauss_1::scheme>({0.08, 0.04, 0.02, 0.01}, 1e-11);
-  RecordProperty("slope", std::to_string(s));
+  report_slope(s);
   EXPECT_NEAR(s, 2.0, 0.15);
 }
 
 TEST(Convergence, GaussK2IsOrder4AtTheEndPoint) {
   const double s = end_point_slope<tfem_generated::pendulum_k2_gauss_2::scheme>({0.16, 0.08, 0.04, 0.02}, 1e-11);
-  RecordProperty("slope", std::to_string(s));
+  report_slope(s);
   EXPECT_NEAR(s, 4.0, 0.15);
 }
 
 TEST(Convergence, GaussK3IsOrder6AtTheEndPoint) {
   const double s = end_point_slope<tfem_generated::pendulum_k3_gauss_3::scheme>({0.16, 0.08, 0.04, 0.02}, 1e-11);
-  RecordProperty("slope", std::to_string(s));
+  report_slope(s);
   EXPECT_NEAR(s, 6.0, 0.15);
 }
 
 TEST(EnergyError, LinearWithTwoGaussPointsIsSlope4Fig5) {
   const double s = energy_slope<tfem_generated::pendulum_k1_gauss_2::scheme>({0.1, 0.05, 0.025, 0.0125});
-  RecordProperty("slope", std::to_string(s));
+  report_slope(s);
   EXPECT_NEAR(s, 4.0, 0.15);
 }
 
 TEST(EnergyError, LinearWithMidpointAndTrapezoidalIsSlope2Fig5) {
   const std::vector<double> hs = {0.1, 0.05, 0.025, 0.0125};
-  EXPECT_NEAR(energy_slope<tfem_generated::pendulum_k1_midpoint::scheme>(hs), 2.0, 0.15);
-  EXPECT_NEAR(energy_slope<tfem_generated::pendulum_k1_trapezoidal::scheme>(hs), 2.0, 0.15);
+  const double mid = energy_slope<tfem_generated::pendulum_k1_midpoint::scheme>(hs);
+  const double trap = energy_slope<tfem_generated::pendulum_k1_trapezoidal::scheme>(hs);
+  std::printf("fitted slope EnergyError midpoint: %.3f, trapezoidal: %.3f\n", mid, trap);
+  EXPECT_NEAR(mid, 2.0, 0.15);
+  EXPECT_NEAR(trap, 2.0, 0.15);
 }
 
 TEST(Equivalence, MidpointQuadratureEqualsOnePointGauss) {
