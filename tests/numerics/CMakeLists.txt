@@ -3,7 +3,7 @@
 # generated at build time with tfem_add_stepper (which tests that function too).
 tfem_add_stepper(pendulum_k1_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE gauss:2)
 
-add_executable(test_numerics test_convergence.cpp test_natural_form.cpp)
+add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 GTest::gtest_main)
 target_compile_options(test_numerics PRIVATE -Wall -Wextra)
