@@ -8,6 +8,7 @@ add_library(tfem_generator STATIC
   src/scheme.cpp
   src/cse.cpp
   src/emit.cpp
+  src/plan.cpp
   src/pipeline.cpp)
 target_include_directories(tfem_generator PUBLIC src)
 target_link_libraries(tfem_generator PUBLIC PkgConfig::GINAC)

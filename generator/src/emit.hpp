@@ -4,6 +4,7 @@
 #include <string>
 
 #include "derive.hpp"
+#include "plan.hpp"
 #include "scheme.hpp"
 
 namespace tfem {
@@ -16,7 +17,9 @@ struct emit_options {
 
 // The namespace of a scheme: tfem_generated::<model>_k<K>_<quadrature id>.
 std::string scheme_namespace(const derived_model& m, const scheme_tables& s);
+std::string scheme_namespace(const derived_model& m, const scheme_plan& p);
 
-std::string emit_header(const derived_model& m, const scheme_tables& s, const emit_options& opt);
+std::string emit_header(const derived_model& m, const scheme_tables& s, const scheme_plan& plan,
+                        const emit_options& opt);
 
 }  // namespace tfem

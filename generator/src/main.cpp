@@ -116,11 +116,15 @@ int main(int argc, char** argv) {
   gen->add_option("--quadrature", choice.quadrature, "gauss:N, midpoint or trapezoidal (default: [scene], else gauss:k)");
   gen->add_option("-o,--output", out_file, "header file to write")->required();
   gen->add_option("--source-label", label, "how the banner names the model file (default: the path as given)");
+  std::string form_text = "auto";
+  gen->add_option("--form", form_text, "auto (default), full (Table V) or eliminated (Tables II-IV)")
+      ->check(CLI::IsMember({"auto", "full", "eliminated"}));
 
   double h = NAN, T = NAN;
   std::string out_dir = "tfem-out";
   int max_iter = 0;
   bool quiet = false;
+  std::string steps_file, random_steps;
   auto* run = app.add_subcommand("run", "generate, compile (cached) and run a model's scene");
   run->add_option("model", model_path, "model file (default: the double pendulum of paper section 5.2)");
   run->add_option("--k", k_opt, "polynomial degree k >= 1");
@@ -129,6 +133,8 @@ int main(int argc, char** argv) {
   run->add_option("--T", T, "end time");
   run->add_option("--out", out_dir, "output directory for trajectory.csv and summary.json (default: tfem-out)");
   run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
+  run->add_option("--steps", steps_file, "file of step sizes, one per line, instead of --h (T = their sum)");
+  run->add_option("--random-steps", random_steps, "HMIN:HMAX:SEED: random step sizes instead of --h (needs T)");
   run->add_flag("--quiet", quiet, "print only errors");
 
   int tk = 1;
@@ -158,29 +164,38 @@ int main(int argc, char** argv) {
     int k;
     quadrature_spec q;
     resolve(m, choice, k, q);
-    const generated_scheme g = generate(m, k, q, label.empty() ? model_path : label);
+    const form_request form = form_text == "full"         ? form_request::full
+                              : form_text == "eliminated" ? form_request::eliminated
+                                                          : form_request::automatic;
+    const generated_scheme g = generate(m, k, q, label.empty() ? model_path : label, form);
 
     if (*gen) {
       std::ofstream out(out_file, std::ios::binary);
       out << g.header;
       out.close();
       if (!out) return fail(out_file + ": cannot write the header");
-      std::fprintf(stderr, "tfem: wrote %s (%s, cG(%d), %s, form: full z = (q, p) system, Table V)\n", out_file.c_str(),
-                   g.namespace_name.c_str(), k, q.name().c_str());
+      std::fprintf(stderr, "tfem: wrote %s (%s; cG(%d), %s; %s)\n", out_file.c_str(), g.namespace_name.c_str(), k,
+                   g.plan.explanation.c_str(),
+                   g.plan.form == system_form::full
+                       ? "full form: Newton on z = (q, p), Table V"
+                       : "eliminated form: Newton on q only, momenta updated as in Tables II-IV");
       return 0;
     }
 
     // run
-    if (std::isnan(h)) {
+    const bool variable_steps = run->count("--steps") + run->count("--random-steps") > 0;
+    if (std::isnan(h) && !variable_steps) {
       if (!m.defaults.h) return fail(m.file + ": [scene] h: missing; give --h");
       h = *m.defaults.h;
     }
-    if (std::isnan(T)) {
+    if (std::isnan(T) && run->count("--steps") == 0) {
       if (!m.defaults.T) return fail(m.file + ": [scene] T: missing; give --T");
       T = *m.defaults.T;
     }
-    if (!(h > 0) || !std::isfinite(h)) return fail("--h: the time step must be a positive finite number");
-    if (!(T >= 0) || !std::isfinite(T)) return fail("--T: the end time must be a finite number >= 0");
+    if (!(variable_steps && std::isnan(h)) && (!(h > 0) || !std::isfinite(h)))
+      return fail("--h: the time step must be a positive finite number");
+    if (!(run->count("--steps") && std::isnan(T)) && (!(T >= 0) || !std::isfinite(T)))
+      return fail("--T: the end time must be a finite number >= 0");
     if (T / h > 1e10) return fail("--h/--T: more than 1e10 steps requested");
     if (max_iter < 0) return fail("--max-iterations: must be >= 1");
     const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
@@ -190,6 +205,12 @@ int main(int argc, char** argv) {
     args[2] = buf;
     std::snprintf(buf, sizeof buf, "%.17g", T);
     args[4] = buf;
+    // With --steps / --random-steps, h (and with --steps, T) from the scene are not passed;
+    // given explicitly, they are, and the runner says they are not allowed.
+    if (std::isnan(T)) args.erase(args.begin() + 3, args.begin() + 5);
+    if (std::isnan(h)) args.erase(args.begin() + 1, args.begin() + 3);
+    if (run->count("--steps")) args.insert(args.end(), {"--steps", steps_file});
+    if (run->count("--random-steps")) args.insert(args.end(), {"--random-steps", random_steps});
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;

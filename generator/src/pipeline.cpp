@@ -12,18 +12,21 @@ void check_scheme_request(int k, const quadrature_spec& q) {
   if (q.kind == quadrature_kind::gauss && q.points > max_gauss_points)
     throw std::invalid_argument("--quadrature: at most " + std::to_string(max_gauss_points) + " Gauss points (got " +
                                 std::to_string(q.points) + ")");
-  if (q.kind == quadrature_kind::exact || q.kind == quadrature_kind::discrete_gradient)
-    throw std::invalid_argument("--quadrature: '" + q.name() +
-                                "' is not implemented yet; available: gauss:N, midpoint, trapezoidal");
 }
 
-generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label) {
+generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
+                          form_request form) {
   check_scheme_request(k, q);
   generated_scheme g;
   g.model = derive(m);
-  g.tables = assemble(k, make_rule(q));
-  g.header = emit_header(g.model, g.tables, emit_options{source_label});
-  g.namespace_name = scheme_namespace(g.model, g.tables);
+  g.plan = plan_scheme(g.model, k, q, form);
+  // (26) and (47) use no tables of a rule; the element tables are those of k = 1.
+  const quadrature_rule rule = g.plan.integrals == integral_kind::quadrature_rule
+                                   ? g.plan.rule
+                                   : make_rule(parse_quadrature("midpoint"));
+  g.tables = assemble(k, rule);
+  g.header = emit_header(g.model, g.tables, g.plan, emit_options{source_label});
+  g.namespace_name = scheme_namespace(g.model, g.plan);
   return g;
 }
 

@@ -6,6 +6,7 @@
 
 #include "derive.hpp"
 #include "emit.hpp"
+#include "plan.hpp"
 #include "scheme.hpp"
 
 namespace tfem {
@@ -20,12 +21,14 @@ void check_scheme_request(int k, const quadrature_spec& q);
 
 struct generated_scheme {
   derived_model model;
+  scheme_plan plan;
   scheme_tables tables;
   std::string header;
   std::string namespace_name;
 };
 
 // source_label names the model in the banner (the path as the user gave it).
-generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label);
+generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
+                          form_request form = form_request::automatic);
 
 }  // namespace tfem

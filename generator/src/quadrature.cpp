@@ -142,8 +142,9 @@ quadrature_rule make_rule(const quadrature_spec& spec) {
       return r;
     }
     default:
-      throw std::invalid_argument("quadrature '" + spec.name() +
-                                  "' is not available yet (implemented: gauss:N, midpoint, trapezoidal)");
+      throw std::invalid_argument("'" + spec.name() +
+                                  "' has no fixed nodes and weights (it depends on the model); only gauss:N, "
+                                  "midpoint and trapezoidal are fixed rules");
   }
 }
 

@@ -28,6 +28,29 @@ scheme_tables assemble(int k, const quadrature_rule& rule) {
   return s;
 }
 
+eliminated_tables eliminate(const master_element& el) {
+  const int k = el.k;
+  GiNaC::matrix Chat(k, k), Ahat(k, k), c1(k, 1);
+  for (int I = 0; I < k; ++I) {
+    c1(I, 0) = el.test_trial(I, 0);
+    for (int J = 0; J < k; ++J) {
+      Chat(I, J) = el.test_trial(I, J + 1);
+      Ahat(I, J) = el.test_dtrial(I, J + 1);
+    }
+  }
+  const GiNaC::matrix Cinv = Chat.inverse();
+  eliminated_tables t;
+  t.G = Cinv.mul(el.test_dtrial);
+  const GiNaC::matrix gv = Cinv.mul(c1);
+  t.E = Ahat.mul(t.G);
+  const GiNaC::matrix Ag = Ahat.mul(gv);
+  for (int I = 0; I < k; ++I) {
+    t.g.push_back(-gv(I, 0));
+    t.e.push_back(el.test_dtrial(I, 0) - Ag(I, 0));
+  }
+  return t;
+}
+
 rk_tableau tableau(const scheme_tables& s) {
   const int k = s.k;
   const std::size_t nq = s.rule.nodes.size();

@@ -27,6 +27,20 @@ struct scheme_tables {
 
 scheme_tables assemble(int k, const quadrature_rule& rule);
 
+// Eliminating the momenta of a natural system with constant mass matrix M
+// (paper section 4, Tables II-IV, for any k and n). With C = int M~_I M_J
+// (k x (k+1)), C^ = its columns J >= 2, c_1 its first column, A = int M~_I M'_J:
+//   momenta  p_J = (1/h) M sum_L G_JL q_L + g_J p_1,  J = 2..k+1,  G = C^-1 A, g = -C^-1 c_1
+//   residual R_I = (1/h) M sum_L E_IL q_L + e_I p_1 + h int M~_I dV/dq,  E = A^ G, e = A_:1 - A^ C^-1 c_1
+// (A^ = columns J >= 2 of A). Exact rationals; q-coefficients in units of M/h.
+struct eliminated_tables {
+  GiNaC::matrix E;  // k x (k+1): R1 (column 1, the q_1 coefficients) and K1 (columns 2..k+1)
+  std::vector<GiNaC::ex> e;  // k: p_1 coefficients of R1
+  GiNaC::matrix G;  // k x (k+1): momentum updates, q coefficients
+  std::vector<GiNaC::ex> g;  // k: momentum updates, p_1 coefficients
+};
+eliminated_tables eliminate(const master_element& e);
+
 // The Runge-Kutta method that cG(k) with a standard quadrature amounts to
 // ((A.1)-(A.3)): d = A^-1 h W f, so z(xi_i) = z_1 + h sum_j a_ij f_j with
 // a = N^T A^-1 W, b = last row of A^-1 W, c = xi. Exact where the rule is.

@@ -20,7 +20,8 @@ class cg_stepper {
   using value_type = double;
   using time_type = double;
   using order_type = int;
-  using unknowns_type = Eigen::Matrix<double, n_unknowns, 1>;  // d_2..d_{k+1}, stacked
+  using unknowns_type = Eigen::Matrix<double, n_unknowns, 1>;  // the scheme's Newton unknowns
+  using increments_type = Eigen::Matrix<double, n_state * Scheme::k, 1>;  // d_J = z_J - z_1, J = 2..k+1
   using element_type = Eigen::Matrix<double, n_state, n_nodes>;  // columns z_1..z_{k+1}
 
   // Polynomial degree of the element. There is deliberately no order(): the nodal order
@@ -37,26 +38,35 @@ class cg_stepper {
     const bool continues = has_history_ && (z.array() == last_end_.array()).all();
     if (!continues) compensation_.setZero();
 
-    unknowns_type d;
+    // The predictor gives nodal increments; the scheme maps them to its unknowns (all of
+    // them in the full form, the q part in the eliminated form) and back.
+    increments_type dz;
     if (continues) {
-      predict_by_extrapolation(z, h, d);
-    } else if (predict_by_explicit_euler(z, h, d) != 0) {
+      predict_by_extrapolation(z, h, dz);
+    } else if (predict_by_explicit_euler(z, h, dz) != 0) {
       step_report report;
       report.status = newton_status::singular_mass_matrix;
       return report;
     }
+    unknowns_type x;
+    Scheme::unknowns_from_nodes(dz.data(), x.data());
 
     const state_type z1 = z;
-    auto residual_tangent = [&](const unknowns_type& x, unknowns_type& R,
+    auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
                                 Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
-      return Scheme::residual_tangent(parameters_, z1.data(), x.data(), h, R.data(), K.data());
+      return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
     };
-    auto residual = [&](const unknowns_type& x, unknowns_type& R) {
-      return Scheme::residual(parameters_, z1.data(), x.data(), h, R.data());
+    auto residual = [&](const unknowns_type& u, unknowns_type& R) {
+      return Scheme::residual(parameters_, z1.data(), u.data(), h, R.data());
     };
-    const step_report report = newton_solve<n_unknowns>(
-        d, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_);
+    step_report report = newton_solve<n_unknowns>(
+        x, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_);
     if (report.status != newton_status::converged) return report;
+    if (Scheme::nodes_from_unknowns(parameters_, z1.data(), x.data(), h, dz.data()) != 0 || !dz.allFinite()) {
+      report.status = newton_status::non_finite;
+      return report;
+    }
+    const auto& d = dz;
 
     element_.col(0) = z1;
     for (int J = 1; J < n_nodes; ++J) element_.col(J) = z1 + d.template segment<n_state>((J - 1) * n_state);
@@ -94,7 +104,7 @@ class cg_stepper {
  private:
   // Continuing the previous element's polynomial z(alpha) = sum_I M_I(alpha) z_I (43) to
   // the new nodes, alpha_prev = 1 + (h / h_prev) alpha_J: error O(h^{k+1}).
-  void predict_by_extrapolation(const state_type& z1, double h, unknowns_type& d) const {
+  void predict_by_extrapolation(const state_type& z1, double h, increments_type& d) const {
     double M[n_nodes];
     for (int J = 1; J < n_nodes; ++J) {
       Scheme::shape(1.0 + (h / last_h_) * Scheme::nodes[J], M);
@@ -104,18 +114,14 @@ class cg_stepper {
     }
   }
 
-  // First step (or after a jump): d_J = alpha_J h f(z_1), f = Jmat grad H. At d = 0 the
-  // residual is R_I = -h sum_l w_l M~_I(xi_l) f(z_1); the test functions M~_I sum to 1
-  // and the weights w_l sum to 1, so sum_I R_I = -h f(z_1) for every quadrature rule.
-  // Falls back to d = 0 if R(0) is not finite (e.g. a rule that divides by |d|).
-  int predict_by_explicit_euler(const state_type& z1, double h, unknowns_type& d) const {
+  // First step (or after a jump): d_J = alpha_J h f(z_1), f = Jmat grad H, one explicit
+  // Euler step to each node. Falls back to d = 0 if f(z_1) is not finite.
+  int predict_by_explicit_euler(const state_type& z1, double h, increments_type& d) const {
     d.setZero();
-    unknowns_type R;
-    if (int fault = Scheme::residual(parameters_, z1.data(), d.data(), h, R.data())) return fault;
-    if (!R.allFinite()) return 0;
-    state_type h_f = state_type::Zero();
-    for (int I = 0; I < Scheme::k; ++I) h_f -= R.template segment<n_state>(I * n_state);
-    for (int J = 1; J < n_nodes; ++J) d.template segment<n_state>((J - 1) * n_state) = Scheme::nodes[J] * h_f;
+    state_type f;
+    if (int fault = Scheme::vector_field(parameters_, z1.data(), f.data())) return fault;
+    if (!f.allFinite()) return 0;
+    for (int J = 1; J < n_nodes; ++J) d.template segment<n_state>((J - 1) * n_state) = (Scheme::nodes[J] * h) * f;
     return 0;
   }
 

@@ -19,6 +19,17 @@ struct scheme {
   }
   static void invariants(const parameters&, const double*, double*) {}
   static void shape(double a, double* M) { M[0] = 1.0 - a; M[1] = a; }
+  static int vector_field(const parameters& P, const double* z, double* f) {
+    f[0] = z[1] / (P.m * P.l * P.l);
+    f[1] = -P.m * P.g * P.l * std::sin(z[0]);
+    return 0;
+  }
+  static int nodes_from_unknowns(const parameters&, const double*, const double* x, double, double* dz) {
+    dz[0] = x[0];
+    dz[1] = x[1];
+    return 0;
+  }
+  static void unknowns_from_nodes(const double* dz, double* x) { x[0] = dz[0]; x[1] = dz[1]; }
   static int residual(const parameters& P, const double* z1, const double* d, double h, double* R) {
     const double q = z1[0] + 0.5 * d[0], p = z1[1] + 0.5 * d[1];
     R[0] = d[0] - h * p / (P.m * P.l * P.l);

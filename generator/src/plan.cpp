@@ -1,0 +1,102 @@
+#include "plan.hpp"
+
+#include <stdexcept>
+
+namespace tfem {
+
+using GiNaC::ex;
+
+std::string form_name(system_form f) { return f == system_form::full ? "full" : "eliminated"; }
+
+bool constant_mass_matrix(const derived_model& m) {
+  if (!m.natural()) return false;
+  for (const auto& dMi : m.dM)
+    if (!all_zero(dMi)) return false;
+  return true;
+}
+
+namespace {
+
+// Total degree of a polynomial f in the given symbols (-1 if not a polynomial).
+int total_degree(const ex& f, const std::vector<GiNaC::symbol>& vars) {
+  GiNaC::lst l;
+  for (const auto& v : vars) l.append(v);
+  const ex e = f.expand();
+  if (!e.is_polynomial(l)) return -1;
+  const GiNaC::symbol lambda("lambda");
+  GiNaC::exmap scale;
+  for (const auto& v : vars) scale[v] = lambda * v;
+  return e.subs(scale).expand().degree(lambda);
+}
+
+bool separable(const derived_model& m) {
+  if (m.n != 1) return false;
+  if (m.natural()) return constant_mass_matrix(m);
+  return m.hess[0][1].normal().is_zero();
+}
+
+}  // namespace
+
+int polynomial_degree(const derived_model& m) {
+  std::vector<GiNaC::symbol> z = m.q;
+  z.insert(z.end(), m.p.begin(), m.p.end());
+  if (!m.natural()) return total_degree(m.H, z);
+  if (!constant_mass_matrix(m)) return -1;  // M(q)^-1 is rational in q
+  const int dv = total_degree(m.V, m.q);
+  return dv < 0 ? -1 : std::max(2, dv);
+}
+
+scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q, form_request form) {
+  scheme_plan p;
+  p.k = k;
+  p.requested = q;
+  const std::string others = "quadratures that apply: gauss:N, midpoint, trapezoidal" +
+                             std::string(k == 1 ? ", discrete-gradient" : "");
+  switch (q.kind) {
+    case quadrature_kind::gauss:
+    case quadrature_kind::midpoint:
+    case quadrature_kind::trapezoidal:
+      p.rule = make_rule(q);
+      p.explanation = q.name();
+      break;
+    case quadrature_kind::exact: {
+      const int deg = polynomial_degree(m);
+      if (deg >= 0) {
+        const int N = std::max(1, (k * deg + 1) / 2);
+        p.rule = gauss_legendre(N);
+        p.explanation = "exact: H is a polynomial of degree " + std::to_string(deg) +
+                        ", so the integrands of (41) have degree " + std::to_string(k * deg - 1) + " and gauss:" +
+                        std::to_string(N) + " integrates them exactly";
+      } else if (k == 1 && separable(m)) {
+        p.integrals = integral_kind::divided_difference;
+        p.explanation = "exact: divided differences (26) of H = T(p) + V(q)";
+      } else {
+        std::string why = "H is not a polynomial in (q, p)";
+        if (m.n != 1) why += " and the model has " + std::to_string(m.n) + " degrees of freedom";
+        else if (k != 1) why += " and k = " + std::to_string(k);
+        else why += " and it is not separable as T(p) + V(q)";
+        throw std::invalid_argument(
+            "--quadrature exact: does not apply to model '" + m.source.name + "': " + why +
+            " (the divided difference (26) needs one degree of freedom, k = 1 and H = T(p) + V(q)); " + others);
+      }
+      break;
+    }
+    case quadrature_kind::discrete_gradient:
+      if (k != 1)
+        throw std::invalid_argument("--quadrature discrete-gradient: the rule (47) is defined for k = 1 only (got k = " +
+                                    std::to_string(k) + ")");
+      p.integrals = integral_kind::discrete_gradient;
+      p.explanation = "discrete-gradient: the nonstandard rule (47)";
+      break;
+  }
+  const bool eliminable = constant_mass_matrix(m) && p.integrals == integral_kind::quadrature_rule &&
+                          p.rule.degree() >= 2 * k - 1;
+  if (form == form_request::eliminated && !eliminable)
+    throw std::invalid_argument(
+        "--form eliminated: needs a natural system with a constant mass matrix and a standard rule that integrates "
+        "degree 2k - 1 exactly");
+  p.form = (form == form_request::full || !eliminable) ? system_form::full : system_form::eliminated;
+  return p;
+}
+
+}  // namespace tfem

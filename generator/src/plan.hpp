@@ -1,0 +1,45 @@
+// Which scheme to emit for a request (model, k, quadrature): how the time
+// integrals of (15) are evaluated, and whether the momenta are eliminated.
+//  - A standard rule (gauss:N, midpoint, trapezoidal) is used as given.
+//  - `exact`: for a polynomial H the smallest Gauss rule that integrates every
+//    time integrand of (41) and its tangent exactly (degree k deg(H) - 1, so
+//    N = ceil(k deg(H) / 2)); for one degree of freedom, k = 1 and a separable
+//    H = T(p) + V(q), the divided differences (26); otherwise an error.
+//  - `discrete-gradient`: the nonstandard rule (47), k = 1, any n.
+//  - The eliminated form (Tables II-IV generalised) when the system is natural
+//    with a constant mass matrix and the rule integrates the momentum terms
+//    M~_I M_J exactly (degree >= 2k - 1); otherwise the full z = (q, p) form.
+#pragma once
+#include <string>
+
+#include "derive.hpp"
+#include "quadrature.hpp"
+
+namespace tfem {
+
+enum class integral_kind { quadrature_rule, divided_difference, discrete_gradient };
+enum class system_form { full, eliminated };
+enum class form_request { automatic, full, eliminated };
+
+struct scheme_plan {
+  int k = 1;
+  quadrature_spec requested;
+  integral_kind integrals = integral_kind::quadrature_rule;
+  quadrature_rule rule;  // the rule evaluated (for quadrature_rule)
+  system_form form = system_form::full;
+  std::string explanation;  // one line for `tfem gen` and the banner
+};
+
+// Polynomial degree of H in (q, p), or -1 if H is not a polynomial in them.
+int polynomial_degree(const derived_model& m);
+
+// True for a natural system whose mass matrix does not depend on q.
+bool constant_mass_matrix(const derived_model& m);
+
+// Throws std::invalid_argument (naming the option and why) when the request
+// cannot be met, e.g. `exact` for a non-polynomial H with two degrees of freedom.
+scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q, form_request form);
+
+std::string form_name(system_form f);
+
+}  // namespace tfem
