@@ -1,4 +1,4 @@
-# tfem_add_stepper(<target> MODEL <file.toml> K <k> QUADRATURE <rule>)
+# tfem_add_stepper(<target> MODEL <file.toml> K <k> QUADRATURE <rule> [FORM auto|full|eliminated])
 #
 # Generates the cG(k) stepper header for a model at build time and makes it
 # available as the INTERFACE library <target>: link it and
@@ -6,7 +6,10 @@
 # the generator changes. Needs TFEM_EXECUTABLE (set by tfem's CMakeLists, or
 # point it at an installed `tfem`).
 function(tfem_add_stepper target)
-  cmake_parse_arguments(ARG "" "MODEL;K;QUADRATURE" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "MODEL;K;QUADRATURE;FORM" "" ${ARGN})
+  if(NOT ARG_FORM)
+    set(ARG_FORM auto)
+  endif()
   if(NOT ARG_MODEL OR NOT ARG_K OR NOT ARG_QUADRATURE)
     message(FATAL_ERROR "tfem_add_stepper(${target}): MODEL, K and QUADRATURE are required")
   endif()
@@ -20,7 +23,7 @@ function(tfem_add_stepper target)
   add_custom_command(
     OUTPUT "${header}"
     COMMAND ${CMAKE_COMMAND} -E make_directory "${dir}"
-    COMMAND ${TFEM_EXECUTABLE} gen "${model}" --k ${ARG_K} --quadrature ${ARG_QUADRATURE} -o "${header}"
+    COMMAND ${TFEM_EXECUTABLE} gen "${model}" --k ${ARG_K} --quadrature ${ARG_QUADRATURE} --form ${ARG_FORM} -o "${header}"
     DEPENDS ${deps}
     COMMENT "tfem: generating ${target}.hpp (cG(${ARG_K}), ${ARG_QUADRATURE}) from ${ARG_MODEL}"
     VERBATIM)

@@ -51,24 +51,26 @@ struct scheme {
     z[3] = 0.0;
   }
 
-  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite.
-  static double hamiltonian([[maybe_unused]] const parameters& P, const double* z) {
-    using mat = Eigen::Matrix<double, ndof, ndof>;
-    using vec = Eigen::Matrix<double, ndof, 1>;
-    const double q1 = z[0];
-    const double q2 = z[1];
+  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves
+  // the round-off guards of (26) and (47).
+  template <class T = double>
+  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {
+    using mat = Eigen::Matrix<T, ndof, ndof>;
+    using vec = Eigen::Matrix<T, ndof, 1>;
+    const T q1 = z[0];
+    const T q2 = z[1];
     mat Mq;
-    const double t_0 = P.l * P.l;
-    const double t_1 = t_0 * P.M;
-    const double t_2 = t_0 * std::cos(q1 - q2) * P.M;
+    const T t_0 = P.l * P.l;
+    const T t_1 = P.M * t_0;
+    const T t_2 = P.M * t_0 * std::cos(q1 - q2);
     Mq(0, 0) = 2.0 * t_1;
     Mq(0, 1) = t_2;
     Mq(1, 0) = t_2;
     Mq(1, 1) = t_1;
-    const double V = -((2.0 * std::cos(q1) + std::cos(q2)) * P.M * P.g * P.l);
+    const T V = -(P.M * P.g * P.l * (2.0 * std::cos(q1) + std::cos(q2)));
     const Eigen::LLT<mat> llt(Mq);
     const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return std::nan("");
+    if (llt.info() != Eigen::Success) return T(NAN);
     const vec v = llt.solve(p);
     return 0.5 * p.dot(v) + V;
   }
@@ -94,17 +96,17 @@ struct scheme {
     mat dM0;
     mat dM1;
     const double t_0 = P.l * P.l;
-    const double t_1 = t_0 * P.M;
+    const double t_1 = P.M * t_0;
     const double t_2 = q1 - q2;
-    const double t_3 = t_0 * std::cos(t_2) * P.M;
-    const double t_4 = t_0 * std::sin(t_2) * P.M;
+    const double t_3 = P.M * t_0 * std::cos(t_2);
+    const double t_4 = P.M * t_0 * std::sin(t_2);
     const double t_5 = -t_4;
     Mq(0, 0) = 2.0 * t_1;
     Mq(0, 1) = t_3;
     Mq(1, 0) = t_3;
     Mq(1, 1) = t_1;
-    g[0] = 2.0 * (std::sin(q1) * P.M * P.g * P.l);
-    g[1] = std::sin(q2) * P.M * P.g * P.l;
+    g[0] = 2.0 * (P.M * P.g * P.l * std::sin(q1));
+    g[1] = P.M * P.g * P.l * std::sin(q2);
     dM0(0, 0) = 0.0;
     dM0(0, 1) = t_5;
     dM0(1, 0) = t_5;
@@ -140,18 +142,18 @@ struct scheme {
     mat d2M10;
     mat d2M11;
     const double t_0 = P.l * P.l;
-    const double t_1 = t_0 * P.M;
+    const double t_1 = P.M * t_0;
     const double t_2 = q1 - q2;
-    const double t_3 = t_0 * std::cos(t_2) * P.M;
-    const double t_4 = t_0 * std::sin(t_2) * P.M;
+    const double t_3 = P.M * t_0 * std::cos(t_2);
+    const double t_4 = P.M * t_0 * std::sin(t_2);
     const double t_5 = -t_4;
     const double t_6 = -t_3;
     Mq(0, 0) = 2.0 * t_1;
     Mq(0, 1) = t_3;
     Mq(1, 0) = t_3;
     Mq(1, 1) = t_1;
-    g[0] = 2.0 * (std::sin(q1) * P.M * P.g * P.l);
-    g[1] = std::sin(q2) * P.M * P.g * P.l;
+    g[0] = 2.0 * (P.M * P.g * P.l * std::sin(q1));
+    g[1] = P.M * P.g * P.l * std::sin(q2);
     dM0(0, 0) = 0.0;
     dM0(0, 1) = t_5;
     dM0(1, 0) = t_5;
@@ -160,7 +162,7 @@ struct scheme {
     dM1(0, 1) = t_4;
     dM1(1, 0) = t_4;
     dM1(1, 1) = 0.0;
-    Hqq(0, 0) = 2.0 * (std::cos(q1) * P.M * P.g * P.l);
+    Hqq(0, 0) = 2.0 * (P.M * P.g * P.l * std::cos(q1));
     d2M00(0, 0) = 0.0;
     d2M00(0, 1) = t_6;
     d2M00(1, 0) = t_6;
@@ -175,7 +177,7 @@ struct scheme {
     d2M10(0, 1) = t_3;
     d2M10(1, 0) = t_3;
     d2M10(1, 1) = 0.0;
-    Hqq(1, 1) = std::cos(q2) * P.M * P.g * P.l;
+    Hqq(1, 1) = P.M * P.g * P.l * std::cos(q2);
     d2M11(0, 0) = 0.0;
     d2M11(0, 1) = t_6;
     d2M11(1, 0) = t_6;

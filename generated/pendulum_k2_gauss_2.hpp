@@ -46,10 +46,12 @@ struct scheme {
     z[1] = 0.0;
   }
 
-  static double hamiltonian([[maybe_unused]] const parameters& P, const double* z) {
-    const double q = z[0];
-    const double p = z[1];
-    return (1.0 / 2) * ((p * p) / ((P.l * P.l) * P.m)) - std::cos(q) * P.g * P.l * P.m;
+  // H at z; T = long double serves the round-off guards of (26) and (47).
+  template <class T = double>
+  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {
+    const T q = z[0];
+    const T p = z[1];
+    return -(P.g * P.l * P.m * std::cos(q) - (1.0 / 2) * ((p * p) / (P.m * (P.l * P.l))));
   }
 
   // Structurally nonzero entries (row, column) of the Hessian of H in z = (q, p);
@@ -67,8 +69,8 @@ struct scheme {
   static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
     const double q = z[0];
     const double p = z[1];
-    g[0] = std::sin(q) * P.g * P.l * P.m;
-    g[1] = p / ((P.l * P.l) * P.m);
+    g[0] = P.g * P.l * P.m * std::sin(q);
+    g[1] = p / (P.m * (P.l * P.l));
     return 0;
   }
 
@@ -77,10 +79,10 @@ struct scheme {
     const double q = z[0];
     const double p = z[1];
     const double t_0 = P.l * P.l;
-    g[0] = std::sin(q) * P.g * P.l * P.m;
-    g[1] = p / (t_0 * P.m);
-    hs[0] = std::cos(q) * P.g * P.l * P.m;
-    hs[1] = 1.0 / (t_0 * P.m);
+    g[0] = P.g * P.l * P.m * std::sin(q);
+    g[1] = p / (P.m * t_0);
+    hs[0] = P.g * P.l * P.m * std::cos(q);
+    hs[1] = 1.0 / (P.m * t_0);
     return 0;
   }
 

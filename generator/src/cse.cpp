@@ -68,19 +68,53 @@ cse_program::cse_program(std::function<std::string(const GiNaC::symbol&)> symbol
 int cse_program::intern(const ex& e, node n) {
   auto it = by_ex_.find(e);
   if (it != by_ex_.end()) return it->second;
+  const int id = add_node(std::move(n));
+  by_ex_.emplace(e, id);
+  return id;
+}
+
+// Adds a node unless one with the same structural key exists: GiNaC may give
+// one value different forms (e.g. a - b and -(b - a)) from run to run, and both
+// must become the same node.
+int cse_program::add_node(node n) {
+  canonicalise(n);
+  std::size_t negated = 0;
+  for (const term& t : n.terms) negated += t.negate;
+  const bool flip = n.k == kind::add && !n.terms.empty() &&
+                    (2 * negated > n.terms.size() || (2 * negated == n.terms.size() && n.terms.front().negate));
+  if (flip) {
+    // Canonical sign: at most half the terms negated, the leading one positive on a tie;
+    // -(...) otherwise.
+    for (term& t : n.terms) t.negate = !t.negate;
+    canonicalise(n);
+    node neg;
+    neg.k = kind::scale;
+    neg.negative = true;
+    neg.args = {add_node(std::move(n))};
+    return add_node(std::move(neg));
+  }
+  auto it = by_canon_.find(n.canon);
+  if (it != by_canon_.end()) return it->second;
   nodes_.push_back(std::move(n));
   const int id = static_cast<int>(nodes_.size()) - 1;
-  canonicalise(id);
-  by_ex_.emplace(e, id);
+  by_canon_.emplace(nodes_[id].canon, id);
+  return id;
+}
+
+// If `id` is a pure negation -(x), returns x and toggles `negative`.
+int cse_program::strip_negation(int id, bool& negative) const {
+  const node& n = nodes_[id];
+  if (n.k == kind::scale && n.negative && n.coeff.empty()) {
+    negative = !negative;
+    return n.args[0];
+  }
   return id;
 }
 
 int cse_program::synthetic(const std::string& key, node n) {
   auto it = by_key_.find(key);
   if (it != by_key_.end()) return it->second;
-  nodes_.push_back(std::move(n));
-  const int id = static_cast<int>(nodes_.size()) - 1;
-  canonicalise(id);
+  const int id = add_node(std::move(n));
   by_key_.emplace(key, id);
   return id;
 }
@@ -95,13 +129,11 @@ int cse_program::power_node(int base, long n) {
     nd.k = kind::sq;
     nd.args = {half};
     key = "sq:" + std::to_string(half);
-    nodes_[half].uses += by_key_.count(key) ? 0 : 2;
   } else {
     const int rest = power_node(base, n - 1);
     nd.k = kind::mulpair;
     nd.args = {rest, base};
     key = "mp:" + std::to_string(rest) + ":" + std::to_string(base);
-    if (!by_key_.count(key)) { nodes_[rest].uses++; nodes_[base].uses++; }
   }
   return synthetic(key, nd);
 }
@@ -141,9 +173,9 @@ int cse_program::visit(const ex& e) {
           body = -t;
         }
       }
-      const int id = visit(body);
-      nodes_[id].uses++;
-      n.terms.push_back({id, neg});
+      bool inner_neg = false;
+      const int id = strip_negation(visit(body), inner_neg);
+      n.terms.push_back({id, neg != inner_neg});
     }
     return intern(e, n);
   }
@@ -159,14 +191,22 @@ int cse_program::visit(const ex& e) {
       if (GiNaC::is_a<GiNaC::numeric>(expo)) {
         const numeric x = GiNaC::ex_to<numeric>(expo);
         if (x.is_positive() && x.is_integer()) {
-          const int b = visit(base);
-          const int id = power_node(b, x.to_long());
+          // (-b)^n = b^n for even n and -(b^n) for odd n: keeps one form of each power.
+          bool neg = false;
+          const int b = strip_negation(visit(base), neg);
+          int id = power_node(b, x.to_long());
+          if (neg && x.to_long() % 2 == 1) {
+            node ng;
+            ng.k = kind::scale;
+            ng.negative = true;
+            ng.args = {id};
+            id = add_node(std::move(ng));
+          }
           by_ex_.emplace(e, id);
           return id;
         }
         if (x.is_positive() && x.is_rational() && x.denom() == 2) {
           const int b = visit(base);
-          nodes_[b].uses++;
           node s;
           s.k = kind::sqrt;
           s.args = {b};
@@ -177,7 +217,6 @@ int cse_program::visit(const ex& e) {
         }
         if (x.is_positive()) {
           const int b = visit(base);
-          nodes_[b].uses++;
           node p;
           p.k = kind::pow_real;
           p.args = {b};
@@ -186,8 +225,6 @@ int cse_program::visit(const ex& e) {
         }
       } else {
         const int b = visit(base), c = visit(expo);
-        nodes_[b].uses++;
-        nodes_[c].uses++;
         node p;
         p.k = kind::pow_real;
         p.args = {b, c};
@@ -199,16 +236,23 @@ int cse_program::visit(const ex& e) {
     if (GiNaC::is_a<GiNaC::mul>(e)) {
       const ex c = e.op(e.nops() - 1);
       if (GiNaC::is_a<GiNaC::numeric>(c) && !c.is_equal(1)) {
-        const int rest = visit(e / c);
-        nodes_[rest].uses++;
+        bool inner_neg = false;
+        const int rest = strip_negation(visit(e / c), inner_neg);
         node sc;
         sc.k = kind::scale;
         numeric cv = GiNaC::ex_to<numeric>(c);
-        sc.negative = cv.is_negative();
-        if (sc.negative) cv = -cv;
+        sc.negative = cv.is_negative() != inner_neg;
+        if (cv.is_negative()) cv = -cv;
         if (cv != 1) sc.coeff = cxx_literal(cv);
         sc.args = {rest};
-        return intern(e, sc);
+        if (sc.coeff.empty() || !sc.negative) return intern(e, sc);
+        // -(c x) as a negation of the positive multiple, so that sums can absorb the sign.
+        sc.negative = false;
+        node ng;
+        ng.k = kind::scale;
+        ng.negative = true;
+        ng.args = {add_node(std::move(sc))};
+        return intern(e, ng);
       }
     }
     n.k = kind::mul;
@@ -221,16 +265,27 @@ int cse_program::visit(const ex& e) {
       }
       if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
           GiNaC::ex_to<numeric>(f.op(1)).is_negative()) {
-        const int id = visit(GiNaC::pow(f.op(0), -f.op(1)));
-        nodes_[id].uses++;
+        bool neg = false;
+        const int id = strip_negation(visit(GiNaC::pow(f.op(0), -f.op(1))), neg);
+        n.negative = n.negative != neg;
         n.den.push_back(id);
         continue;
       }
-      const int id = visit(f);
-      nodes_[id].uses++;
+      bool neg = false;
+      const int id = strip_negation(visit(f), neg);
+      n.negative = n.negative != neg;
       n.terms.push_back({id, false});
     }
-    return intern(e, n);
+    // Signs are pulled out of products: -(a b), never (-a) b.
+    const bool negative = n.negative;
+    n.negative = false;
+    if (!negative) return intern(e, n);
+    const int body = add_node(std::move(n));
+    node neg;
+    neg.k = kind::scale;
+    neg.negative = true;
+    neg.args = {body};
+    return intern(e, neg);
   }
   if (GiNaC::is_a<GiNaC::function>(e)) {
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
@@ -240,7 +295,6 @@ int cse_program::visit(const ex& e) {
     n.k = kind::func;
     n.text = f->second;
     const int a = visit(e.op(0));
-    nodes_[a].uses++;
     n.args = {a};
     return intern(e, n);
   }
@@ -260,13 +314,13 @@ std::string key_of(const std::string& canon) {
 }
 }  // namespace
 
-void cse_program::canonicalise(int id) {
-  node& n = nodes_[id];
+void cse_program::canonicalise(node& n) {
   auto by_key = [this](int a, int b) { return key_of(nodes_[a].canon) < key_of(nodes_[b].canon); };
-  // Positive terms first, then by key: "a - b" rather than "-b + a".
+  // By key, then sign (the sign of the sum is normalised in add_node).
   std::sort(n.terms.begin(), n.terms.end(), [&](const term& a, const term& b) {
-    if (a.negate != b.negate) return !a.negate;
-    return by_key(a.node, b.node);
+    const std::string ka = key_of(nodes_[a.node].canon), kb = key_of(nodes_[b.node].canon);
+    if (ka != kb) return ka < kb;
+    return !a.negate && b.negate;
   });
   std::sort(n.den.begin(), n.den.end(), by_key);
   std::string c = std::to_string(static_cast<int>(n.k)) + "(" + n.text + n.coeff + (n.negative ? "-" : "");
@@ -276,7 +330,8 @@ void cse_program::canonicalise(int id) {
   c += "|";
   for (int a : n.args) c += key_of(nodes_[a].canon) + ",";
   if (n.k == kind::pow_real) c += std::to_string(n.exponent);
-  n.canon = n.k == kind::leaf ? n.text : c + ")";
+  // Leaves first ('!' sorts before the digits that start other keys): "x - 3.0 * y".
+  n.canon = n.k == kind::leaf ? "!" + n.text : c + ")";
 }
 
 std::vector<int> cse_program::children(int id) const {
@@ -290,14 +345,36 @@ std::vector<int> cse_program::children(int id) const {
 
 int cse_program::add_output(const ex& e) {
   const int id = visit(e);
-  nodes_[id].uses++;
   outputs_.push_back(id);
   named_ = false;
+  counted_ = false;
   return static_cast<int>(outputs_.size()) - 1;
 }
 
 bool cse_program::is_temporary(int id) const {
-  return nodes_[id].k != kind::leaf && nodes_[id].uses > 1;
+  ensure_counted();
+  return nodes_[id].k != kind::leaf && uses_[id] > 1;
+}
+
+// How often each node's code would appear in the printed outputs: once per
+// reference from a distinct reachable parent (twice from a square), once per output.
+void cse_program::ensure_counted() const {
+  if (counted_) return;
+  uses_.assign(nodes_.size(), 0);
+  std::vector<char> seen(nodes_.size(), 0);
+  std::function<void(int)> walk = [&](int id) {
+    if (seen[id]) return;
+    seen[id] = 1;
+    for (int c : children(id)) {
+      uses_[c] += nodes_[id].k == kind::sq ? 2 : 1;
+      walk(c);
+    }
+  };
+  for (int o : outputs_) {
+    uses_[o]++;
+    walk(o);
+  }
+  counted_ = true;
 }
 
 std::size_t cse_program::temporary_count() const {
@@ -404,10 +481,10 @@ void cse_program::ensure_named() const {
   named_ = true;
 }
 
-std::string cse_program::temporaries(const std::string& indent) const {
+std::string cse_program::temporaries(const std::string& indent, const std::string& type) const {
   ensure_named();
   std::string out;
-  for (int id : temp_order_) out += indent + "const double " + names_.at(id) + " = " + render(id) + ";\n";
+  for (int id : temp_order_) out += indent + "const " + type + " " + names_.at(id) + " = " + render(id) + ";\n";
   return out;
 }
 

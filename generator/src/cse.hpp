@@ -30,7 +30,7 @@ class cse_program {
 
   // The temporaries, one "const double t_N = ...;" per line, with `indent`
   // (numbered t_0, t_1, ... in order of definition).
-  std::string temporaries(const std::string& indent) const;
+  std::string temporaries(const std::string& indent, const std::string& type = "double") const;
   // The C++ expression of output `handle` (a temporary's name or inline code).
   std::string output_code(int handle) const;
 
@@ -49,7 +49,6 @@ class cse_program {
     bool negative = false;         // mul: overall sign
     std::vector<int> args;         // sq, mulpair, sqrt, pow_real, func
     double exponent = 0;           // pow_real
-    int uses = 0;
     std::string canon;             // deterministic structural key (see canonicalise)
   };
 
@@ -70,7 +69,13 @@ class cse_program {
   // addresses (ASLR), so its order changes from run to run. Generated code must be
   // byte-identical, so operands are sorted by a structural key of our own and
   // temporaries are numbered in a depth-first walk from the outputs.
-  void canonicalise(int id);
+  void canonicalise(node& n);
+  int add_node(node n);
+  int strip_negation(int id, bool& negative) const;
+  void ensure_counted() const;
+  std::map<std::string, int> by_canon_;
+  mutable std::vector<int> uses_;
+  mutable bool counted_ = false;
   std::vector<int> children(int id) const;
   void ensure_named() const;
   mutable std::vector<int> temp_order_;

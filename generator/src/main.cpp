@@ -100,6 +100,61 @@ int cmd_tableau(int k, const std::string& quad, bool json) {
   return 0;
 }
 
+std::string exact_text(const GiNaC::ex& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+// Table I (shape functions and q~ combinations) and the eliminated-form
+// coefficients of Tables II-IV, for any k, as exact rationals.
+int cmd_tables(int k, bool json) {
+  if (k < 1 || k > max_k) throw std::invalid_argument("--k: must be between 1 and " + std::to_string(max_k));
+  const master_element e = make_master_element(k);
+  const eliminated_tables t = eliminate(e);
+  auto row = [](const GiNaC::matrix& m, int r, int from) {
+    std::vector<std::string> v;
+    for (unsigned c = from; c < m.cols(); ++c) v.push_back(exact_text(m(r, c)));
+    return v;
+  };
+  nlohmann::json j;
+  j["k"] = k;
+  for (int I = 0; I <= k; ++I) j["table_I"]["M"].push_back(exact_text(e.M[I].expand()));
+  for (int I = 0; I < k; ++I) {
+    j["table_I"]["M_tilde"].push_back(exact_text(e.Mt[I].expand()));
+    j["table_I"]["q_tilde"].push_back(row(e.qtilde, I, 0));
+    j["eliminated"]["R1_q1"].push_back(exact_text(t.E(I, 0)));
+    j["eliminated"]["R1_p1"].push_back(exact_text(t.e[I]));
+    j["eliminated"]["K1"].push_back(row(t.E, I, 1));
+    j["eliminated"]["momentum_q"].push_back(row(t.G, I, 0));
+    j["eliminated"]["momentum_p1"].push_back(exact_text(t.g[I]));
+  }
+  if (json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  auto list = [](const nlohmann::json& a) {
+    std::string s;
+    for (const auto& x : a) s += (s.empty() ? "" : ", ") + x.get<std::string>();
+    return s;
+  };
+  std::printf("cG(%d): Table I (alpha in [0, 1])\n", k);
+  for (int I = 0; I <= k; ++I) std::printf("  M_%d = %s\n", I + 1, j["table_I"]["M"][I].get<std::string>().c_str());
+  for (int I = 0; I < k; ++I)
+    std::printf("  M~_%d = %-28s q~_%d = [%s] . (q_1 .. q_%d)\n", I + 1, j["table_I"]["M_tilde"][I].get<std::string>().c_str(),
+                I + 1, list(j["table_I"]["q_tilde"][I]).c_str(), k + 1);
+  std::printf("\nEliminated form (Tables II-IV), M the mass matrix (m l^2 for the pendulum):\n");
+  std::printf("  R = R1 + K1 q^ + h int M~_I dV/dq,  R1_I = (M/h) a_I q_1 + b_I p_1\n");
+  for (int I = 0; I < k; ++I)
+    std::printf("  row %d: a = %-8s b = %-6s K1 (units M/h) = [%s]\n", I + 1, j["eliminated"]["R1_q1"][I].get<std::string>().c_str(),
+                j["eliminated"]["R1_p1"][I].get<std::string>().c_str(), list(j["eliminated"]["K1"][I]).c_str());
+  std::printf("  momentum updates: p_J = (M/h) sum_L c_JL q_L + d_J p_1\n");
+  for (int I = 0; I < k; ++I)
+    std::printf("  p_%d: c = [%s], d = %s\n", I + 2, list(j["eliminated"]["momentum_q"][I]).c_str(),
+                j["eliminated"]["momentum_p1"][I].get<std::string>().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -145,6 +200,11 @@ int main(int argc, char** argv) {
   tab->add_option("--quadrature", tquad, "gauss:N, midpoint or trapezoidal")->required();
   tab->add_flag("--json", json, "print {\"c\": [...], \"A\": [[...]], \"b\": [...]} as doubles");
 
+  int tables_k = 1;
+  auto* tabs = app.add_subcommand("tables", "print Table I and the eliminated-form coefficients (Tables II-IV) for any k");
+  tabs->add_option("--k", tables_k, "polynomial degree k >= 1")->required();
+  tabs->add_flag("--json", json, "exact rationals as JSON strings");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -154,6 +214,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*tab) return cmd_tableau(tk, tquad, json);
+    if (*tabs) return cmd_tables(tables_k, json);
     const bool running = *run || app.get_subcommands().empty();
     if (running && model_path.empty()) model_path = std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml";
     if (model_path.empty()) {

@@ -96,6 +96,7 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
         "--form eliminated: needs a natural system with a constant mass matrix and a standard rule that integrates "
         "degree 2k - 1 exactly");
   p.form = (form == form_request::full || !eliminable) ? system_form::full : system_form::eliminated;
+  p.form_forced = form != form_request::automatic;
   return p;
 }
 

@@ -27,6 +27,7 @@ struct scheme_plan {
   integral_kind integrals = integral_kind::quadrature_rule;
   quadrature_rule rule;  // the rule evaluated (for quadrature_rule)
   system_form form = system_form::full;
+  bool form_forced = false;  // asked for explicitly: the namespace then says which
   std::string explanation;  // one line for `tfem gen` and the banner
 };
 

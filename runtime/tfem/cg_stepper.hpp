@@ -77,10 +77,14 @@ class cg_stepper {
     // part of earlier increments that did not fit into z; it is carried only while the
     // caller passes back the state it got (otherwise it belongs to a different history).
     // Needs IEEE arithmetic: -ffast-math may fold the compensation away.
-    const state_type y = d.template tail<n_state>() - compensation_;
-    const state_type sum = z + y;
-    compensation_ = (sum - z) - y;
-    z = sum;
+    if (compensated_) {
+      const state_type y = d.template tail<n_state>() - compensation_;
+      const state_type sum = z + y;
+      compensation_ = (sum - z) - y;
+      z = sum;
+    } else {
+      z += d.template tail<n_state>();
+    }
 
     last_end_ = z;
     last_h_ = h;
@@ -95,6 +99,17 @@ class cg_stepper {
   // Forgets the previous element (predictor history) and the summation compensation.
   void reset() {
     has_history_ = false;
+    compensation_.setZero();
+  }
+
+  // The part of the state that did not fit into z: the state the scheme tracks is
+  // z - compensation() (exactly, in higher precision). Energy errors below eps |z| |grad H|
+  // are only visible there: the double z itself cannot represent them.
+  const state_type& compensation() const { return compensation_; }
+
+  // Plain summation instead (for studies of round-off, e.g. Brouwer's law).
+  void set_compensated_summation(bool on) {
+    compensated_ = on;
     compensation_.setZero();
   }
 
@@ -132,6 +147,7 @@ class cg_stepper {
   state_type compensation_ = state_type::Zero();
   double last_h_ = 0.0;
   bool has_history_ = false;
+  bool compensated_ = true;
 };
 
 }  // namespace tfem

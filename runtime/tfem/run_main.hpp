@@ -3,14 +3,24 @@
 // (the output contract of spec/model-format.md).
 #pragma once
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <stdexcept>
 #include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
 #include <unistd.h>  // isatty
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
@@ -55,6 +65,142 @@ class progress_bar {
   std::size_t nodes_ = 0;
   clock::time_point start_, last_draw_;
 };
+
+// Variable step sizes (--steps FILE, --random-steps HMIN:HMAX:SEED) become a vector of
+// time nodes t_0 = t0 < t_1 < ... for integrate_times. The nodes are running sums with
+// Neumaier compensation, so t_n is the correctly rounded t0 + h_1 + ... + h_n to within
+// an ulp and does not drift over many steps. All errors are std::runtime_error with a
+// one-line message.
+constexpr std::size_t max_variable_steps = 100000000;  // 1e8 nodes = 800 MB
+
+class node_builder {
+ public:
+  // `source` names the step sequence in the error message on too many steps.
+  node_builder(double t0, std::string source) : sum_(t0), source_(std::move(source)) { nodes_.push_back(t0); }
+  double time() const { return sum_ + compensation_; }
+  // Appends t_n = t_{n-1} + h; false if t_n would not be larger than t_{n-1} (h below the
+  // resolution of t).
+  bool add(double h) {
+    const double s = sum_ + h;
+    compensation_ += std::fabs(sum_) >= std::fabs(h) ? (sum_ - s) + h : (h - s) + sum_;
+    sum_ = s;
+    return push(time());
+  }
+  bool push(double t) {
+    if (!(t > nodes_.back())) return false;
+    if (nodes_.size() > max_variable_steps) throw std::runtime_error(source_ + ": more than 1e8 steps");
+    nodes_.push_back(t);
+    return true;
+  }
+  std::vector<double>& nodes() { return nodes_; }
+
+ private:
+  double sum_, compensation_ = 0.0;
+  std::string source_;
+  std::vector<double> nodes_;
+};
+
+// Whole of `text` as a double (locale-independent); false if it is not exactly one number.
+inline bool parse_double(const std::string& text, double& value) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto [end, ec] = std::from_chars(first, last, value);
+  return ec == std::errc() && end == last && first != last;
+}
+
+inline std::string format_g(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+// --steps FILE: one step size per line; blank lines and lines starting with # are ignored.
+inline std::vector<double> nodes_from_file(const std::string& path, double t0) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  node_builder builder(t0, path);
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const auto first = line.find_first_not_of(" \t\r\v\f");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const auto last = line.find_last_not_of(" \t\r\v\f");
+    const std::string token = line.substr(first, last - first + 1);
+    const std::string where = path + ":" + std::to_string(number) + ": ";
+    double h = NAN;
+    if (!parse_double(token, h)) throw std::runtime_error(where + "not a number: '" + token + "'");
+    if (!(std::isfinite(h) && h > 0))
+      throw std::runtime_error(where + "a step size must be a positive finite number, got " + token);
+    if (!builder.add(h))
+      throw std::runtime_error(where + "step size " + token + " is below the resolution of t at t = " +
+                               format_g(builder.nodes().back()));
+  }
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  if (builder.nodes().size() == 1) throw std::runtime_error(path + ": no step sizes in the file");
+  return std::move(builder.nodes());
+}
+
+struct random_steps_spec {
+  double h_min = NAN, h_max = NAN;
+  std::uint64_t seed = 0;
+};
+
+// HMIN:HMAX:SEED with 0 < HMIN <= HMAX finite and SEED a decimal unsigned 64-bit integer.
+inline random_steps_spec parse_random_steps(const std::string& text) {
+  const std::string usage = "--random-steps: expected HMIN:HMAX:SEED (e.g. 0.01:0.1:42), got '" + text + "'";
+  const auto a = text.find(':');
+  const auto b = a == std::string::npos ? a : text.find(':', a + 1);
+  if (b == std::string::npos || text.find(':', b + 1) != std::string::npos) throw std::runtime_error(usage);
+  random_steps_spec spec;
+  const std::string seed = text.substr(b + 1);
+  if (!parse_double(text.substr(0, a), spec.h_min) || !parse_double(text.substr(a + 1, b - a - 1), spec.h_max) ||
+      seed.empty())
+    throw std::runtime_error(usage);
+  const auto [end, ec] = std::from_chars(seed.data(), seed.data() + seed.size(), spec.seed);
+  if (ec != std::errc() || end != seed.data() + seed.size())
+    throw std::runtime_error("--random-steps: SEED must be an unsigned 64-bit integer, got '" + seed + "'");
+  if (!(std::isfinite(spec.h_min) && spec.h_min > 0 && std::isfinite(spec.h_max) && spec.h_max > 0))
+    throw std::runtime_error("--random-steps: HMIN and HMAX must be positive finite numbers, got '" + text + "'");
+  if (!(spec.h_min <= spec.h_max))
+    throw std::runtime_error("--random-steps: HMIN must not exceed HMAX, got '" + text + "'");
+  return spec;
+}
+
+// Step sizes uniform in [HMIN, HMAX] from std::mt19937_64(SEED), mapped by hand (the
+// output of std::uniform_real_distribution is not specified across standard libraries):
+// the top 53 bits of a draw, divided by 2^53 - 1, give x in [0, 1], and
+// h = HMIN + x (HMAX - HMIN), clamped to [HMIN, HMAX] against rounding. Steps are
+// drawn until the next one would reach or pass T; that last one is shortened to end
+// exactly on T.
+inline double uniform_step(std::mt19937_64& engine, const random_steps_spec& spec) {
+  const double x = static_cast<double>(engine() >> 11) / 9007199254740991.0;  // 2^53 - 1
+  return std::clamp(spec.h_min + x * (spec.h_max - spec.h_min), spec.h_min, spec.h_max);
+}
+
+inline std::vector<double> random_nodes(const random_steps_spec& spec, double t0, double T) {
+  if ((T - t0) / (0.5 * (spec.h_min + spec.h_max)) > double(max_variable_steps))
+    throw std::runtime_error("--random-steps: more than 1e8 steps requested (T - t0 over the mean step)");
+  std::mt19937_64 engine(spec.seed);
+  node_builder builder(t0, "--random-steps");
+  while (builder.nodes().back() < T) {
+    const double h = uniform_step(engine, spec);
+    const double t = builder.time();
+    if (t + h >= T) {
+      builder.push(T);
+      break;
+    }
+    if (!builder.add(h))
+      throw std::runtime_error("--random-steps: step size " + format_g(h) + " is below the resolution of t at t = " +
+                               format_g(t));
+    if (builder.nodes().back() >= T) {  // only by rounding of the compensated sum
+      builder.nodes().back() = T;
+      break;
+    }
+  }
+  return std::move(builder.nodes());
+}
 }  // namespace detail
 
 template <class Scheme>
@@ -63,17 +209,32 @@ int run_main(int argc, char** argv) {
   std::string out = ".";
   newton_options options;
   bool quiet = false;
+  std::string steps_file, random_steps;
 
   CLI::App app{std::string("tfem runner: ") + Scheme::model_name + ", cG(" + std::to_string(Scheme::k) +
                "), " + Scheme::quadrature_name};
-  app.add_option("--h", h, "time step")->required();
-  app.add_option("--T", T, "end time")->required();
+  auto* h_option = app.add_option("--h", h, "time step (required unless --steps or --random-steps)");
+  auto* T_option = app.add_option("--T", T, "end time (required, except with --steps)");
+  auto* steps_option =
+      app.add_option("--steps", steps_file, "file of step sizes, one per line (# comments); T = t0 + their sum");
+  auto* random_option = app.add_option("--random-steps", random_steps,
+                                       "HMIN:HMAX:SEED: steps uniform in [HMIN, HMAX] (mt19937_64), the last one "
+                                       "shortened to end on T");
   app.add_option("--t0", t0, "start time")->capture_default_str();
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--max-iterations", options.max_iterations, "Newton iterations per step")->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary or progress output");
+  bool from_file = false, from_random = false;
   try {
     app.parse(argc, argv);
+    from_file = steps_option->count() > 0;
+    from_random = random_option->count() > 0;
+    // Without --steps or --random-steps, --h and --T are required, with the same messages
+    // as when they were plain required options.
+    if (!from_file && !from_random) {
+      if (h_option->count() == 0) throw CLI::RequiredError("--h");
+      if (T_option->count() == 0) throw CLI::RequiredError("--T");
+    }
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
@@ -87,11 +248,56 @@ int run_main(int argc, char** argv) {
     std::snprintf(buffer, sizeof buffer, "%g", x);
     return std::string(buffer);
   };
-  if (!(std::isfinite(h) && h > 0)) return error("--h must be a positive finite number, got " + text(h));
+  const bool variable = from_file || from_random;
+  if (from_file && from_random) return error("--steps and --random-steps are mutually exclusive");
+  if (variable && h_option->count() > 0)
+    return error(std::string("--h is not allowed with ") + (from_file ? "--steps" : "--random-steps"));
+  if (from_file && T_option->count() > 0)
+    return error("--T is not allowed with --steps: the end time is --t0 plus the sum of the step sizes");
+  if (from_random && T_option->count() == 0) return error("--random-steps requires --T");
+  if (!variable && !(std::isfinite(h) && h > 0)) return error("--h must be a positive finite number, got " + text(h));
   if (!std::isfinite(t0)) return error("--t0 must be finite, got " + text(t0));
-  if (!(std::isfinite(T) && T >= 0)) return error("--T must be a finite number >= 0, got " + text(T));
-  if (T < t0) return error("--T (end time) must not be before --t0");
+  if (!from_file) {
+    if (!(std::isfinite(T) && T >= 0)) return error("--T must be a finite number >= 0, got " + text(T));
+    if (T < t0) return error("--T (end time) must not be before --t0");
+  }
   if (options.max_iterations < 1) return error("--max-iterations must be at least 1");
+
+  // The step sequence: nodes t_0 .. t_N for integrate_times with --steps / --random-steps,
+  // else uniform steps h (integrate_const). h_min and h_max are the step sizes actually
+  // passed to the stepper; with variable steps, the reported h is the mean (T - t0) / N.
+  std::vector<double> nodes;
+  double h_min = h, h_max = h;
+  const char* steps_source = from_file ? "file" : from_random ? "random" : "uniform";
+  try {
+    if (variable) {
+      nodes = from_file ? detail::nodes_from_file(steps_file, t0)
+                        : detail::random_nodes(detail::parse_random_steps(random_steps), t0, T);
+      if (from_file) T = nodes.back();
+      const std::size_t n = nodes.size() - 1;
+      h = n > 0 ? (T - t0) / double(n) : NAN;
+      h_min = n > 0 ? INFINITY : NAN;
+      h_max = n > 0 ? 0.0 : NAN;
+      for (std::size_t i = 0; i < n; ++i) {
+        h_min = std::min(h_min, nodes[i + 1] - nodes[i]);
+        h_max = std::max(h_max, nodes[i + 1] - nodes[i]);
+      }
+    } else {
+      // The same step count and last step as integrate_const.
+      const double ratio = (T - t0) / h;
+      if (ratio > 0.0) {
+        const double nearest = std::round(ratio);
+        const bool whole = std::fabs(ratio - nearest) <= 1e-9 * std::fmax(1.0, ratio);
+        const auto uniform = static_cast<std::size_t>(whole ? nearest : std::floor(ratio));
+        const std::size_t n = whole ? uniform : uniform + 1;
+        const double last = T - (t0 + double(n - 1) * h);
+        h_min = n > 1 ? std::min(h, last) : last;
+        h_max = n > 1 ? std::max(h, last) : last;
+      }
+    }
+  } catch (const std::exception& e) {
+    return error(e.what());
+  }
 
   try {
     namespace fs = std::filesystem;
@@ -110,11 +316,13 @@ int run_main(int argc, char** argv) {
       csv_writer<Scheme> csv(csv_path, parameters);
       detail::progress_bar progress(t0, T, !quiet);
       const auto start = std::chrono::steady_clock::now();
-      result = integrate_const(stepper, z, t0, T, h, [&](const auto& state, double t) {
+      auto observer = [&](const auto& state, double t) {
         csv(state, t);
         energy(state, t);
         progress(t);
-      });
+      };
+      result = variable ? integrate_times(stepper, z, nodes.cbegin(), nodes.cend(), observer)
+                        : integrate_const(stepper, z, t0, T, h, observer);
       wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       progress.finish();
       csv.flush();
@@ -128,6 +336,9 @@ int run_main(int argc, char** argv) {
         {"max_abs_dH", energy.max_abs_dH()}, {"e_H", energy.e_H()}};
     for (int i = 0; i < Scheme::n_invariants; ++i)
       summary[std::string("max_abs_d") + Scheme::invariant_names[i]] = energy.max_abs_dI()[i];
+    summary["h_min"] = h_min;
+    summary["h_max"] = h_max;
+    summary["steps_source"] = steps_source;
     summary["wall_seconds"] = wall_seconds;
     summary["status"] = result.message();
     std::ofstream json_file(json_path);
@@ -137,7 +348,11 @@ int run_main(int argc, char** argv) {
     if (!quiet) {
       const double dH = energy.max_abs_dH(), H0 = std::fabs(energy.H0());
       std::printf("%s  cG(%d)  %s  (%s form)\n", Scheme::model_name, Scheme::k, Scheme::quadrature_name, Scheme::form);
-      std::printf("  steps              %zu  (h = %g, t = %g .. %g)\n", result.steps, h, t0, T);
+      if (variable)
+        std::printf("  steps              %zu  (%s: h = %g .. %g, mean %g, t = %g .. %g)\n", result.steps,
+                    from_file ? steps_file.c_str() : "random", h_min, h_max, h, t0, T);
+      else
+        std::printf("  steps              %zu  (h = %g, t = %g .. %g)\n", result.steps, h, t0, T);
       std::printf("  Newton iterations  %zu  (%.2f per step)\n", result.newton_iterations,
                   result.steps ? double(result.newton_iterations) / double(result.steps) : 0.0);
       std::printf("  H0                 %.17g\n", energy.H0());

@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -98,7 +101,10 @@ TEST(Cli, BadInputGivesOneLineErrorsAndNonZeroExit) {
       {"run models/pendulum.toml --h -1", "--h: the time step must be a positive"},
       {"run models/pendulum.toml --T -1", "--T: the end time must be"},
       {"run /nonexistent.toml", "/nonexistent.toml: cannot open"},
-      {"tableau --k 2 --quadrature exact", "not implemented yet"},
+      {"tableau --k 2 --quadrature exact", "has no fixed nodes and weights"},
+      {"gen models/double_pendulum.toml --k 1 --quadrature exact -o /dev/null", "does not apply to model 'double_pendulum'"},
+      {"gen models/pendulum.toml --k 2 --quadrature discrete-gradient -o /dev/null", "defined for k = 1 only"},
+      {"gen models/pendulum.toml --k 1 --quadrature midpoint --form eliminated -o /dev/null", "--form eliminated: needs"},
   };
   for (const auto& c : cases) {
     const auto r = sh(tfem + " " + c.args);
@@ -120,10 +126,112 @@ TEST(Cli, TableauJsonIsTwoStageGauss) {
   EXPECT_DOUBLE_EQ(j["b"][1].get<double>(), 0.5);
 }
 
+TEST(Cli, TablesJsonAreTablesIIToIVAsExactRationals) {
+  const auto r = sh(tfem + " tables --k 3 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  // Table IV: p_2 = (m l^2 / h) [-175/54 q1 + 13/6 q2 + 7/6 q3 - 5/54 q4] - 11/27 p1
+  EXPECT_EQ(j["eliminated"]["momentum_q"][0], nlohmann::json({"-175/54", "13/6", "7/6", "-5/54"}));
+  EXPECT_EQ(j["eliminated"]["momentum_p1"][0], "-11/27");
+  EXPECT_EQ(j["eliminated"]["K1"][2], nlohmann::json({"15", "-12", "4"}));
+  EXPECT_EQ(j["table_I"]["q_tilde"][0], nlohmann::json({"-11/2", "9", "-9/2", "1"}));
+}
+
+TEST(Cli, GenSaysWhichFormAndRuleItChose) {
+  const auto a = sh(tfem + " gen models/fpu.toml --k 2 --quadrature exact -o /dev/null");
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_NE(a.out.find("polynomial of degree 4"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("gauss:4"), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("eliminated form"), std::string::npos) << a.out;
+  const auto b = sh(tfem + " gen models/double_pendulum.toml --k 1 --quadrature gauss:2 -o /dev/null");
+  EXPECT_NE(b.out.find("full form"), std::string::npos) << b.out;
+}
+
 TEST(Golden, GeneratedHeadersAreByteIdenticalToTheGenerator) {
   const auto r = sh("tools/regenerate.sh " + tfem + " --check");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out.find("DIFFERS"), std::string::npos) << r.out;
+}
+
+// The t column of a trajectory.csv, parsed back (every number is %.17g, so exactly).
+std::vector<double> times_of(const std::string& csv) {
+  std::vector<double> t;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
+  return t;
+}
+
+TEST(Cli, RandomStepsAreNonUniformEndExactlyOnTAndReproducible) {
+  const std::string a = work + "/random_a", b = work + "/random_b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  const std::string cmd =
+      tfem + " run models/pendulum.toml --k 1 --quadrature gauss:2 --random-steps 0.01:0.1:42 --T 8 --out ";
+  const auto first = sh(cmd + a);
+  ASSERT_EQ(first.code, 0) << first.out;
+  const std::string csv = slurp(a + "/trajectory.csv");
+  const std::vector<double> t = times_of(csv);
+  ASSERT_GE(t.size(), 3u);
+  EXPECT_EQ(t.front(), 0.0);
+  EXPECT_EQ(t.back(), 8.0);  // exactly: the last step is shortened to land on T
+  double h_min = INFINITY, h_max = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    ASSERT_GT(t[i], t[i - 1]) << "row " << i;
+    h_min = std::min(h_min, t[i] - t[i - 1]);
+    h_max = std::max(h_max, t[i] - t[i - 1]);
+  }
+  EXPECT_LT(h_min, h_max);
+  EXPECT_LE(h_max, 0.1 + 1e-15);
+  const auto j = nlohmann::json::parse(slurp(a + "/summary.json"));
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["steps_source"], "random");
+  EXPECT_EQ(j["steps"].get<std::size_t>(), t.size() - 1);
+  EXPECT_EQ(j["T"].get<double>(), 8.0);
+  EXPECT_DOUBLE_EQ(j["h"].get<double>(), 8.0 / double(t.size() - 1));  // the mean step
+  EXPECT_DOUBLE_EQ(j["h_min"].get<double>(), h_min);
+  EXPECT_DOUBLE_EQ(j["h_max"].get<double>(), h_max);
+  const auto second = sh(cmd + b);
+  ASSERT_EQ(second.code, 0) << second.out;
+  EXPECT_EQ(csv, slurp(b + "/trajectory.csv"));
+}
+
+TEST(Cli, StepsFileGivesOneRowPerStepAndEndsOnTheirSum) {
+  const std::string dir = work + "/steps_file", steps = work + "/steps.txt";
+  fs::remove_all(dir);
+  std::ofstream(steps) << "# five step sizes\n0.1\n0.25\n\n0.05\n0.3\n0.125\n";
+  const auto r = sh(tfem + " run models/pendulum.toml --k 1 --quadrature gauss:2 --steps " + steps + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = slurp(dir + "/trajectory.csv");
+  EXPECT_EQ(count_lines(csv), 1 + 6);  // header, t_0 .. t_5
+  const std::vector<double> t = times_of(csv);
+  ASSERT_EQ(t.size(), 6u);
+  EXPECT_NEAR(t.back(), 0.825, 1e-15);
+  const auto j = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["steps_source"], "file");
+  EXPECT_EQ(j["steps"], 5);
+  EXPECT_EQ(j["T"].get<double>(), t.back());
+  EXPECT_NEAR(j["h_min"].get<double>(), 0.05, 1e-15);
+  EXPECT_NEAR(j["h_max"].get<double>(), 0.3, 1e-15);
+}
+
+TEST(Cli, BadStepsFileGivesOneLineErrorNamingFileAndLine) {
+  struct expectation { std::string text, fragment; };
+  const std::vector<expectation> cases = {
+      {"0.1\n0.2\n-0.05\n0.1\n", ":3: a step size must be a positive finite number"},  // negative
+      {"# steps\n0.1\n\nfast\n", ":4: not a number"},                                   // text
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string steps = work + "/bad_steps_" + std::to_string(i) + ".txt";
+    std::ofstream(steps) << cases[i].text;
+    const auto r = sh(tfem + " run models/pendulum.toml --k 1 --quadrature gauss:2 --steps " + steps + " --out " + work +
+                      "/bad_steps_out --quiet");
+    EXPECT_NE(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find(steps + cases[i].fragment), std::string::npos) << r.out;
+    EXPECT_EQ(count_lines(r.out), 1) << r.out;
+  }
 }
 
 }  // namespace

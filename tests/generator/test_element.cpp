@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "element.hpp"
+#include "scheme.hpp"
 
 using GiNaC::ex;
 using GiNaC::numeric;
@@ -86,6 +87,48 @@ TEST(MasterElement, MomentumRowsOfEq38) {
   const GiNaC::matrix coeff = e.test_test.mul(e.qtilde);
   expect_row(coeff, 0, {numeric(-5, 6), numeric(2, 3), numeric(1, 6)}, 1);
   expect_row(coeff, 1, {numeric(-1, 6), numeric(-2, 3), numeric(5, 6)}, 1);
+}
+
+}  // namespace
+
+namespace {
+
+using GiNaC::numeric;
+
+// Tables II-IV of the paper (one degree of freedom, M = m l^2): the eliminated form's
+// R1 (q_1 and p_1 coefficients), K1, and the momentum updates, exactly.
+void expect_eliminated(int k, const std::vector<ex>& R1q, const std::vector<ex>& R1p,
+                       const std::vector<std::vector<ex>>& K1, const std::vector<std::vector<ex>>& Pq,
+                       const std::vector<ex>& Pp) {
+  const auto t = tfem::eliminate(tfem::make_master_element(k));
+  for (int I = 0; I < k; ++I) {
+    EXPECT_TRUE((t.E(I, 0) - R1q[I]).expand().is_zero()) << "k = " << k << " R1 q row " << I << ": " << t.E(I, 0);
+    EXPECT_TRUE((t.e[I] - R1p[I]).expand().is_zero()) << "k = " << k << " R1 p row " << I << ": " << t.e[I];
+    for (int J = 0; J < k; ++J)
+      EXPECT_TRUE((t.E(I, J + 1) - K1[I][J]).expand().is_zero()) << "k = " << k << " K1 " << I << J << ": " << t.E(I, J + 1);
+    for (int L = 0; L <= k; ++L)
+      EXPECT_TRUE((t.G(I, L) - Pq[I][L]).expand().is_zero()) << "k = " << k << " p_" << I + 2 << " q_" << L + 1 << ": " << t.G(I, L);
+    EXPECT_TRUE((t.g[I] - Pp[I]).expand().is_zero()) << "k = " << k << " p_" << I + 2 << " p_1: " << t.g[I];
+  }
+}
+
+TEST(EliminatedForm, IsTableIIForK1) {
+  // R = (2 m l^2 / h)(q2 - q1) - 2 p1 + h int dV;  p2 = (2 m l^2 / h)(q2 - q1) - p1
+  expect_eliminated(1, {-2}, {-2}, {{2}}, {{-2, 2}}, {-1});
+}
+
+TEST(EliminatedForm, IsTableIIIForK2) {
+  expect_eliminated(2, {-1, 5}, {-1, 1}, {{0, 1}, {-8, 3}},
+                    {{numeric(-5, 2), 2, numeric(1, 2)}, {4, -8, 4}}, {numeric(-1, 2), 1});
+}
+
+TEST(EliminatedForm, IsTableIVForK3) {
+  expect_eliminated(3, {numeric(-5, 2), 3, -7}, {-1, 0, -1},
+                    {{numeric(3, 2), numeric(3, 2), numeric(-1, 2)}, {-3, -3, 3}, {15, -12, 4}},
+                    {{numeric(-175, 54), numeric(13, 6), numeric(7, 6), numeric(-5, 54)},
+                     {numeric(74, 27), numeric(-20, 3), numeric(10, 3), numeric(16, 27)},
+                     {numeric(-13, 2), numeric(27, 2), numeric(-27, 2), numeric(13, 2)}},
+                    {numeric(-11, 27), numeric(11, 27), -1});
 }
 
 }  // namespace
