@@ -31,11 +31,16 @@ if(TFEM_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
-# Google Benchmark microbenchmarks (not tests): bench/README.md.
+# Studies and benchmarks (not tests; `tfem study|bench|stress`).
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
+foreach(tool study stress)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+    add_subdirectory(${tool})
+  endif()
+endforeach()
 
 if(TFEM_BUILD_TESTS)
   find_package(GTest REQUIRED)

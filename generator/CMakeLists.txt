@@ -18,6 +18,7 @@ add_executable(tfem src/main.cpp src/build_cache.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TFEM_BINARY_DIR="${PROJECT_BINARY_DIR}"
   TFEM_SOURCE_RUNTIME_DIR="${PROJECT_SOURCE_DIR}/runtime"
   TFEM_EIGEN_INCLUDE_DIR="${EIGEN3_INCLUDE_DIR}")
 target_compile_options(tfem PRIVATE -Wall -Wextra)

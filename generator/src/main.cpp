@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <optional>
 
 #include "build_cache.hpp"
@@ -18,6 +19,9 @@
 
 #ifndef TFEM_SOURCE_DIR
 #define TFEM_SOURCE_DIR "."
+#endif
+#ifndef TFEM_BINARY_DIR
+#define TFEM_BINARY_DIR "."
 #endif
 
 namespace {
@@ -205,12 +209,37 @@ int main(int argc, char** argv) {
   tabs->add_option("--k", tables_k, "polynomial degree k >= 1")->required();
   tabs->add_flag("--json", json, "exact rationals as JSON strings");
 
+  // Studies and benchmarks are programs of their own (built with tfem, linked with the
+  // generated steppers they compare); `tfem study|bench|stress ARGS` runs them.
+  std::map<std::string, CLI::App*> tools;
+  for (const auto& [name, what] : std::vector<std::pair<std::string, std::string>>{
+           {"study", "rerun the paper's numerical study (sections 4 and 5): plots, CSV, fitted slopes"},
+           {"bench", "work-precision benchmark against Boost.Odeint and SUNDIALS"},
+           {"stress", "stiff and extreme cases, round-off studies"}}) {
+    auto* sub = app.add_subcommand(name, what + " (options: tfem " + name + " --help)");
+    sub->allow_extras();
+    sub->set_help_flag();
+    tools[name] = sub;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (k_opt != 0 || (gen->count("--k") + run->count("--k")) > 0) choice.k = k_opt;
+
+  for (const auto& [name, sub] : tools) {
+    if (!*sub) continue;
+    const std::string exe = std::string(TFEM_BINARY_DIR) + "/" + name + "/tfem_" + name;
+    std::vector<std::string> args = {exe};
+    for (const auto& a : sub->remaining()) args.push_back(a);
+    std::vector<char*> cargs;
+    for (auto& a : args) cargs.push_back(a.data());
+    cargs.push_back(nullptr);
+    execv(cargs[0], cargs.data());
+    return fail("cannot run " + exe + ": " + std::strerror(errno) + " (is it built? cmake --build build)");
+  }
 
   try {
     if (*tab) return cmd_tableau(tk, tquad, json);
