@@ -195,6 +195,9 @@ int main(int argc, char** argv) {
   run->add_option("--steps", steps_file, "file of step sizes, one per line, instead of --h (T = their sum)");
   run->add_option("--random-steps", random_steps, "HMIN:HMAX:SEED: random step sizes instead of --h (needs T)");
   run->add_flag("--quiet", quiet, "print only errors");
+  int halvings = 0;
+  run->add_option("--retry-halvings", halvings,
+                  "retry a failed element as two halves, up to N times nested (default 0: off; counted in summary.json)");
 
   int tk = 1;
   std::string tquad;
@@ -302,6 +305,7 @@ int main(int argc, char** argv) {
     if (run->count("--steps")) args.insert(args.end(), {"--steps", steps_file});
     if (run->count("--random-steps")) args.insert(args.end(), {"--random-steps", random_steps});
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
+    if (halvings != 0) args.insert(args.end(), {"--retry-halvings", std::to_string(halvings)});
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());

@@ -17,6 +17,7 @@ struct integrate_result {
   double t_fail = NAN;                // start of the element that failed
   std::size_t step_fail = 0;          // its number, counting from 1
   step_report last;                   // report of the last step attempted
+  std::size_t halvings = 0;           // failed elements retried as two halves
 
   bool ok() const { return status == newton_status::converged; }
 
@@ -25,36 +26,56 @@ struct integrate_result {
     if (ok()) return "ok";
     char where[96];
     std::snprintf(where, sizeof where, "at t = %.10g (step %zu)", t_fail, step_fail);
-    char text[256];
+    char text[320];
     switch (status) {
       case newton_status::max_iterations:
         std::snprintf(text, sizeof text, "Newton did not converge %s after %d iterations, residual norm %.2g",
                       where, last.iterations, last.residual_norm);
         break;
       case newton_status::non_finite:
-        std::snprintf(text, sizeof text, "non-finite residual, tangent or increment %s in Newton iteration %d",
-                      where, last.iterations);
+        std::snprintf(text, sizeof text,
+                      "non-finite value (NaN or Inf) in H's derivatives, the residual or the increment %s, "
+                      "Newton iteration %d, residual norm %.2g",
+                      where, last.iterations, last.residual_norm);
         break;
       case newton_status::singular_tangent:
-        std::snprintf(text, sizeof text, "singular Newton tangent %s in iteration %d", where, last.iterations);
+        std::snprintf(text, sizeof text, "singular Newton tangent %s in iteration %d, residual norm %.2g", where,
+                      last.iterations, last.residual_norm);
         break;
       default:
-        std::snprintf(text, sizeof text, "singular mass matrix %s", where);
+        std::snprintf(text, sizeof text,
+                      "singular mass matrix (not positive definite) %s in Newton iteration %d, residual norm %.2g",
+                      where, last.iterations, last.residual_norm);
         break;
     }
     return text;
   }
 };
 
+// Off by default: a failed element is an error. With max_halvings = m, it is retried as
+// two halves, up to m times nested (h / 2^m at the finest); result.halvings counts them.
+struct integrate_options {
+  int max_halvings = 0;
+};
+
 namespace detail {
-// One step of the loop; false (and the failure recorded in result) if it failed.
-template <class Stepper>
-bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double h, integrate_result& result) {
+// One element from t to t + h. If it fails and halvings remain, the element is retried as
+// two of h/2 (recursively); the observer sees the node in the middle of each split. Returns
+// false, with the failure recorded in result, if the step could not be completed.
+template <class Stepper, class Observer>
+bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double h, int halvings,
+             integrate_result& result, Observer& observer) {
   result.last = stepper.do_step(z, t, h);
   result.newton_iterations += static_cast<std::size_t>(result.last.iterations);
   if (result.last.status == newton_status::converged) {
     ++result.steps;
     return true;
+  }
+  if (halvings > 0) {
+    ++result.halvings;
+    if (!advance(stepper, z, t, 0.5 * h, halvings - 1, result, observer)) return false;
+    observer(static_cast<const typename Stepper::state_type&>(z), t + 0.5 * h);
+    return advance(stepper, z, t + 0.5 * h, 0.5 * h, halvings - 1, result, observer);
   }
   result.status = result.last.status;
   result.t_fail = t;
@@ -66,11 +87,11 @@ bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double
 // n steps of size h from t0; node times t_i = t0 + i h (not summed, so no drift in t).
 template <class Stepper, class Observer>
 integrate_result integrate_n_steps(Stepper& stepper, typename Stepper::state_type& z, double t0, double h,
-                                   std::size_t n, Observer&& observer) {
+                                   std::size_t n, Observer&& observer, integrate_options options = {}) {
   integrate_result result;
   observer(static_cast<const typename Stepper::state_type&>(z), t0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!detail::advance(stepper, z, t0 + double(i) * h, h, result)) break;
+    if (!detail::advance(stepper, z, t0 + double(i) * h, h, options.max_halvings, result, observer)) break;
     observer(static_cast<const typename Stepper::state_type&>(z), t0 + double(i + 1) * h);
   }
   return result;
@@ -81,7 +102,7 @@ integrate_result integrate_n_steps(Stepper& stepper, typename Stepper::state_typ
 // Either way the last step is t1 - t_{n-1}, so the last element ends exactly on t1.
 template <class Stepper, class Observer>
 integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type& z, double t0, double t1,
-                                 double h, Observer&& observer) {
+                                 double h, Observer&& observer, integrate_options options = {}) {
   integrate_result result;
   observer(static_cast<const typename Stepper::state_type&>(z), t0);
   const double ratio = (t1 - t0) / h;
@@ -94,7 +115,7 @@ integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type&
     const double t = t0 + double(i) * h;
     const double t_next = i + 1 == n ? t1 : t0 + double(i + 1) * h;
     const double step = i + 1 == n ? t1 - t : h;  // the last element ends exactly on t1
-    if (!detail::advance(stepper, z, t, step, result)) break;
+    if (!detail::advance(stepper, z, t, step, options.max_halvings, result, observer)) break;
     observer(static_cast<const typename Stepper::state_type&>(z), t_next);
   }
   return result;
@@ -103,14 +124,14 @@ integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type&
 // Steps between consecutive given time nodes (non-uniform meshes), h_n = t_n - t_{n-1}.
 template <class Stepper, class TimeIterator, class Observer>
 integrate_result integrate_times(Stepper& stepper, typename Stepper::state_type& z, TimeIterator times_begin,
-                                 TimeIterator times_end, Observer&& observer) {
+                                 TimeIterator times_end, Observer&& observer, integrate_options options = {}) {
   integrate_result result;
   if (times_begin == times_end) return result;
   double t = *times_begin;
   observer(static_cast<const typename Stepper::state_type&>(z), t);
   for (auto it = ++times_begin; it != times_end; ++it) {
     const double t_next = *it;
-    if (!detail::advance(stepper, z, t, t_next - t, result)) break;
+    if (!detail::advance(stepper, z, t, t_next - t, options.max_halvings, result, observer)) break;
     observer(static_cast<const typename Stepper::state_type&>(z), t_next);
     t = t_next;
   }

@@ -223,6 +223,10 @@ int run_main(int argc, char** argv) {
   app.add_option("--t0", t0, "start time")->capture_default_str();
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--max-iterations", options.max_iterations, "Newton iterations per step")->capture_default_str();
+  integrate_options retry;
+  app.add_option("--retry-halvings", retry.max_halvings,
+                 "retry a failed element as two halves, up to N times nested (default 0: a failure is an error)")
+      ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary or progress output");
   bool from_file = false, from_random = false;
   try {
@@ -262,6 +266,7 @@ int run_main(int argc, char** argv) {
     if (T < t0) return error("--T (end time) must not be before --t0");
   }
   if (options.max_iterations < 1) return error("--max-iterations must be at least 1");
+  if (retry.max_halvings < 0 || retry.max_halvings > 30) return error("--retry-halvings must be between 0 and 30");
 
   // The step sequence: nodes t_0 .. t_N for integrate_times with --steps / --random-steps,
   // else uniform steps h (integrate_const). h_min and h_max are the step sizes actually
@@ -321,8 +326,8 @@ int run_main(int argc, char** argv) {
         energy(state, t);
         progress(t);
       };
-      result = variable ? integrate_times(stepper, z, nodes.cbegin(), nodes.cend(), observer)
-                        : integrate_const(stepper, z, t0, T, h, observer);
+      result = variable ? integrate_times(stepper, z, nodes.cbegin(), nodes.cend(), observer, retry)
+                        : integrate_const(stepper, z, t0, T, h, observer, retry);
       wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       progress.finish();
       csv.flush();
@@ -339,6 +344,7 @@ int run_main(int argc, char** argv) {
     summary["h_min"] = h_min;
     summary["h_max"] = h_max;
     summary["steps_source"] = steps_source;
+    summary["step_halvings"] = result.halvings;
     summary["wall_seconds"] = wall_seconds;
     summary["status"] = result.message();
     std::ofstream json_file(json_path);

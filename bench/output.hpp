@@ -1,0 +1,27 @@
+// Results on disk: work_precision.csv, one gnuplot script and PNG per problem, summary.md.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "handwritten_compare.hpp"
+#include "reference.hpp"
+#include "study.hpp"
+
+namespace bench {
+
+void write_csv(const std::vector<record>& records, const std::string& path);
+
+// DIR/<problem>.gp and, if gnuplot runs, DIR/<problem>.png: log-log error vs CPU time.
+bool plot_problem(const std::string& problem, const std::vector<record>& records, const std::string& dir);
+
+struct reference_note {
+  std::string problem;
+  reference_solution ref;
+};
+
+// CPU time each method needs for the target errors (log-log interpolation on its curve),
+// the best tfem scheme against the best peer.
+void write_summary(const std::vector<record>& records, const std::vector<reference_note>& refs,
+                   const std::vector<handwritten_row>& hand, const std::string& path);
+
+}  // namespace bench

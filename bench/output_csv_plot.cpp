@@ -1,0 +1,64 @@
+// work_precision.csv and the gnuplot figures. The data go into each script as datablocks,
+// so DIR/<problem>.gp alone reproduces DIR/<problem>.png.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+
+#include "output.hpp"
+
+namespace bench {
+
+void write_csv(const std::vector<record>& records, const std::string& path) {
+  std::ofstream out(path);
+  out << "problem,method,setting,error,energy_error,cpu_seconds,steps,newton_iterations\n";
+  char line[512];
+  for (const auto& r : records) {
+    std::snprintf(line, sizeof line, "%s,%s,%s,%.6e,%.6e,%.6e,%ld,%ld\n", r.problem.c_str(), r.method.c_str(),
+                  r.setting.c_str(), r.error, r.energy_error, r.cpu_seconds, r.steps, r.newton_iterations);
+    out << line;
+  }
+}
+
+bool plot_problem(const std::string& problem, const std::vector<record>& records, const std::string& dir) {
+  // Curves in first-seen order; error 0 cannot be drawn on a log axis.
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const record*>> curves;
+  std::map<std::string, bool> tfem;
+  for (const auto& r : records) {
+    if (r.problem != problem || !(r.error > 0.0)) continue;
+    if (!curves.count(r.method)) order.push_back(r.method);
+    curves[r.method].push_back(&r);
+    tfem[r.method] = r.is_tfem;
+  }
+  const std::string script = dir + "/" + problem + ".gp";
+  std::ofstream gp(script);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    gp << "$d" << i << " << EOD\n";
+    for (const record* r : curves[order[i]]) gp << r->cpu_seconds << " " << r->error << "\n";
+    gp << "EOD\n";
+  }
+  gp << "set terminal pngcairo size 1200,800 font ',11'\n"
+     << "set output '" << problem << ".png'\n"
+     << "set title 'work-precision: " << problem << " (final-state error, max norm, vs quad-precision reference)'\n"
+     << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n"
+     << "set xlabel 'CPU time per run [s]'\nset ylabel 'final error'\n"
+     << "set grid\nset key outside right top\n";
+  gp << "plot ";
+  int tfem_index = 0, peer_index = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    // tfem: solid lines with filled points; peers: dashed, open points.
+    const bool is_tfem = tfem[order[i]];
+    const int colour = is_tfem ? ++tfem_index : ++peer_index;
+    gp << (i ? ", \\\n     " : "") << "$d" << i << " using 1:2 with linespoints title '" << order[i] << "' lw 2 "
+       << (is_tfem ? "dt 1 pt 7 lc " + std::to_string(colour) : "dt 2 pt 6 lc " + std::to_string(colour + 8));
+  }
+  gp << "\n";
+  gp.close();
+  const std::string command = "cd '" + dir + "' && gnuplot '" + problem + ".gp' 2>/dev/null";
+  const bool ok = std::system(command.c_str()) == 0;
+  if (!ok) std::fprintf(stderr, "tfem_bench: gnuplot failed on %s (the script is there)\n", script.c_str());
+  return ok;
+}
+
+}  // namespace bench

@@ -1,0 +1,124 @@
+// summary.md: for each problem, the CPU time the best tfem scheme and the best peer need
+// for final errors 1e-7, 1e-10, 1e-12. On each method's curve (points ordered by CPU
+// time) the first segment whose error falls through the target is interpolated linearly
+// in (log time, log error); a curve that never gets there does not count.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <optional>
+
+#include "output.hpp"
+
+namespace bench {
+namespace {
+
+std::optional<double> time_to_reach(std::vector<const record*> curve, double target) {
+  std::sort(curve.begin(), curve.end(), [](auto a, auto b) { return a->cpu_seconds < b->cpu_seconds; });
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    const record& b = *curve[i];
+    if (!(b.error <= target)) continue;
+    if (i == 0) return b.cpu_seconds;  // already the cheapest run is good enough
+    const record& a = *curve[i - 1];
+    if (!(a.error > target)) return b.cpu_seconds;
+    const double s = (std::log(target) - std::log(a.error)) / (std::log(b.error) - std::log(a.error));
+    return std::exp(std::log(a.cpu_seconds) + s * (std::log(b.cpu_seconds) - std::log(a.cpu_seconds)));
+  }
+  return std::nullopt;
+}
+
+struct best {
+  std::string method;
+  double seconds = INFINITY;
+};
+
+std::string seconds_text(double s) {
+  char t[32];
+  if (!std::isfinite(s)) return "not reached";
+  std::snprintf(t, sizeof t, "%.3g s", s);
+  return t;
+}
+
+}  // namespace
+
+void write_summary(const std::vector<record>& records, const std::vector<reference_note>& refs,
+                   const std::vector<handwritten_row>& hand, const std::string& path) {
+  std::ofstream md(path);
+  md << "# tfem work-precision summary\n\n"
+     << "Final-state error (max norm against a quad-precision reference) against CPU time per run\n"
+     << "(best of several repetitions, each >= 0.2 s). CPU times to reach a target error are\n"
+     << "interpolated log-log on each method's curve; \"best\" is the fastest method of its group.\n"
+     << "Raw data: work_precision.csv; figures: <problem>.png.\n\n";
+  const double targets[] = {1e-7, 1e-10, 1e-12};
+  for (const auto& note : refs) {
+    const std::string& problem = note.problem;
+    std::map<std::string, std::vector<const record*>> curves;
+    std::map<std::string, bool> is_tfem;
+    for (const auto& r : records)
+      if (r.problem == problem) curves[r.method].push_back(&r), is_tfem[r.method] = r.is_tfem;
+
+    char ref_line[256];
+    std::snprintf(ref_line, sizeof ref_line,
+                  "Reference: rkf78 in cpp_bin_float_quad, tol %.0e, %ld steps; refinement gap (tol x 1000) %.1e.\n\n",
+                  note.ref.tolerance, note.ref.steps, note.ref.refinement_gap);
+    md << "## " << problem << "\n\n" << ref_line;
+    md << "| target error | best tfem | time | best peer | time | tfem / peer |\n"
+       << "| --- | --- | --- | --- | --- | --- |\n";
+    for (const double target : targets) {
+      best t, p;
+      for (const auto& [method, curve] : curves) {
+        const auto s = time_to_reach(curve, target);
+        if (!s) continue;
+        best& b = is_tfem[method] ? t : p;
+        if (*s < b.seconds) b = {method, *s};
+      }
+      char row[512];
+      const double ratio = t.seconds / p.seconds;
+      std::string verdict = "-";
+      if (std::isfinite(t.seconds) && std::isfinite(p.seconds)) {
+        char v[64];
+        std::snprintf(v, sizeof v, "%.2f (%s)", ratio, ratio < 1 ? "tfem wins" : "tfem loses");
+        verdict = v;
+      } else if (std::isfinite(t.seconds)) {
+        verdict = "only tfem reaches it";
+      } else if (std::isfinite(p.seconds)) {
+        verdict = "only peers reach it";
+      }
+      std::snprintf(row, sizeof row, "| %.0e | %s | %s | %s | %s | %s |\n", target,
+                    t.method.empty() ? "-" : t.method.c_str(), seconds_text(t.seconds).c_str(),
+                    p.method.empty() ? "-" : p.method.c_str(), seconds_text(p.seconds).c_str(), verdict.c_str());
+      md << row;
+    }
+    // Energy: the smallest max |H_n - H_0| each group achieves at a run whose final error
+    // is at most 1e-7, i.e. what conservation costs at a useful accuracy.
+    md << "\nEnergy error max |H_n - H_0| of the cheapest run with final error <= 1e-7, per method:\n\n"
+       << "| method | cpu | final error | energy error |\n| --- | --- | --- | --- |\n";
+    for (const auto& [method, curve] : curves) {
+      const record* cheapest = nullptr;
+      for (const record* r : curve)
+        if (r->error <= 1e-7 && (!cheapest || r->cpu_seconds < cheapest->cpu_seconds)) cheapest = r;
+      if (!cheapest) continue;
+      char row[256];
+      std::snprintf(row, sizeof row, "| %s | %.3g s | %.1e | %.1e |\n", method.c_str(), cheapest->cpu_seconds,
+                    cheapest->error, cheapest->energy_error);
+      md << row;
+    }
+    md << "\n";
+  }
+  if (!hand.empty()) {
+    md << "## Generated vs hand-written (double pendulum)\n\n"
+       << "| scheme | h | steps | generated ns/step | hand-written ns/step | ratio | Newton/step gen, hand |\n"
+       << "| --- | --- | --- | --- | --- | --- | --- |\n";
+    for (const auto& r : hand) {
+      char row[256];
+      std::snprintf(row, sizeof row, "| %s | %g | %ld | %.0f | %.0f | %.2f | %.2f, %.2f |\n", r.scheme.c_str(), r.h,
+                    r.steps, r.generated_ns_per_step, r.hand_ns_per_step,
+                    r.generated_ns_per_step / r.hand_ns_per_step, r.generated_newton_per_step, r.hand_newton_per_step);
+      md << row;
+    }
+    md << "\n(handwritten.csv)\n";
+  }
+}
+
+}  // namespace bench

@@ -1,0 +1,57 @@
+// The vocabulary of the work-precision study: a test case (problem + end time), one run
+// of a method, the row it becomes in work_precision.csv, and the sweep settings.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace bench {
+
+enum class problem_kind { pendulum, double_pendulum };
+
+struct test_case {
+  std::string name;  // e.g. "double_pendulum_T15", the `problem` column and the PNG name
+  problem_kind kind;
+  double T;
+};
+
+// What one integration produced; energy_error is only filled when asked for (it costs an
+// evaluation of H per step, which the timed runs must not pay).
+struct run_outcome {
+  bool ok = true;
+  std::string failure;  // why not ok
+  std::vector<double> z_end;
+  double energy_error = 0.0;  // max_n |H_n - H_0| over the steps taken
+  long steps = 0;
+  long newton_iterations = 0;  // Newton iterations of implicit methods, 0 for explicit ones
+};
+
+// One point of a method's work-precision curve, not yet run: `run(monitor_energy)`.
+struct task {
+  std::string method;   // curve name, e.g. "tfem cG(3) gauss:3", "odeint dopri5"
+  std::string setting;  // e.g. "h=0.01" or "tol=1e-08"
+  bool is_tfem = false;
+  std::function<run_outcome(bool monitor_energy)> run;
+};
+
+struct record {
+  std::string problem, method, setting;
+  bool is_tfem = false;
+  double error = 0.0, energy_error = 0.0, cpu_seconds = 0.0;
+  long steps = 0, newton_iterations = 0;
+};
+
+struct sweep_options {
+  bool quick = false;
+  int repetitions = 3;        // best of this many timings
+  double min_seconds = 0.2;   // each timing repeats the integration for at least this long
+};
+
+// Geometric sequence of step counts n_min * ratio^i up to n_max, as step sizes T / n
+// (whole steps, so every fixed-step method ends exactly on T).
+std::vector<long> step_counts(long n_min, long n_max, double ratio);
+
+// Tolerances 10^-from .. 10^-to, every `stride`-th exponent.
+std::vector<double> tolerances(int from, int to, int stride);
+
+}  // namespace bench

@@ -1,0 +1,35 @@
+// tfem's schemes on the double pendulum (natural form): cG(k) + gauss:k for k = 1..6 and
+// the k = 1 variants midpoint and discrete-gradient (no `exact` rule: H is not separable).
+// Step densities are higher than for the pendulum: the lower link whips round fast.
+#include "problems.hpp"
+#include "tfem_runs.hpp"
+#include "wp_double_pendulum_k1_discrete_gradient.hpp"
+#include "wp_double_pendulum_k1_gauss_1.hpp"
+#include "wp_double_pendulum_k1_midpoint.hpp"
+#include "wp_double_pendulum_k2_gauss_2.hpp"
+#include "wp_double_pendulum_k3_gauss_3.hpp"
+#include "wp_double_pendulum_k4_gauss_4.hpp"
+#include "wp_double_pendulum_k5_gauss_5.hpp"
+#include "wp_double_pendulum_k6_gauss_6.hpp"
+
+namespace bench {
+
+void add_tfem_double_pendulum_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out) {
+  namespace g = tfem_generated;
+  const double_pendulum p;
+  const double r = opt.quick ? 4.0 : 2.0;
+  auto counts = [&](double per_unit_min, double per_unit_max, double ratio) {
+    return step_counts(std::lround(per_unit_min * c.T), std::lround(per_unit_max * c.T), ratio);
+  };
+  const auto order2 = counts(20, 81920, r * r);
+  add_tfem_tasks<g::double_pendulum_k1_gauss_1::scheme>(p, c.T, order2, out);
+  add_tfem_tasks<g::double_pendulum_k1_midpoint::scheme>(p, c.T, order2, out);
+  add_tfem_tasks<g::double_pendulum_k1_discrete_gradient::scheme>(p, c.T, order2, out);
+  add_tfem_tasks<g::double_pendulum_k2_gauss_2::scheme>(p, c.T, counts(10, 2560, r), out);
+  add_tfem_tasks<g::double_pendulum_k3_gauss_3::scheme>(p, c.T, counts(5, 640, r), out);
+  add_tfem_tasks<g::double_pendulum_k4_gauss_4::scheme>(p, c.T, counts(4, 256, r), out);
+  add_tfem_tasks<g::double_pendulum_k5_gauss_5::scheme>(p, c.T, counts(4, 128, r), out);
+  add_tfem_tasks<g::double_pendulum_k6_gauss_6::scheme>(p, c.T, counts(4, 128, r), out);
+}
+
+}  // namespace bench

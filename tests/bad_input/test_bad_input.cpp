@@ -1,0 +1,220 @@
+// Bad input end to end (issue 5, item 5) and determinism of `tfem run` (item 6).
+//
+// Every tests/bad_input/*.toml is one malformed model; its leading comment lines say
+// what must happen:
+//   # expect: <fragment>     required: the error line contains it
+//   # key: <key>             the line contains "<file>: <key>: " (file cases)
+//   # command: <args>        default "gen {file} -o /dev/null"; {file} is the case's
+//                            path relative to the source tree, {work} a scratch dir
+//   # names-file: no (why)   the error does not name the file (a run-time fault)
+//   # timeout: <seconds>     default 20 for gen, 300 for run (run compiles a stepper)
+// tests/bad_input/command_lines.txt lists bad command lines as "<args> ==> <fragment>".
+// Each case runs the real `tfem` under `timeout` and must give exit status 2 (not 0,
+// not a signal, not a timeout) and exactly one line "tfem: error: ...".
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string tfem = TFEM_BINARY;
+const std::string src = TFEM_SOURCE_DIR;
+const std::string work = TFEM_TEST_WORK_DIR;
+const std::string corpus_dir = "tests/bad_input";  // relative to src: error lines name it so
+
+struct result {
+  int code;         // exit status; 128 + N for a signal N (as timeout(1) reports it), 124 on timeout
+  std::string out;  // stdout and stderr together
+};
+
+result sh(const std::string& args, int timeout_seconds) {
+  const std::string full = "cd '" + src + "' && TFEM_CACHE_DIR='" + work + "/cache' timeout -k 5 " +
+                           std::to_string(timeout_seconds) + " " + tfem + " " + args + " </dev/null 2>&1";
+  FILE* p = popen(full.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0), out};
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size()))
+    s.replace(pos, from.size(), to);
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+// The assertions shared by every case: status 2 and one line "tfem: error: ... <fragment> ...".
+void expect_one_line_error(const result& r, const std::string& fragment, const std::string& what) {
+  EXPECT_EQ(r.code, 2) << what << "\n" << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << what << "\n" << r.out;
+  EXPECT_TRUE(!r.out.empty() && r.out.back() == '\n') << what << "\n" << r.out;
+  EXPECT_EQ(r.out.rfind("tfem: error: ", 0), 0u) << what << "\n" << r.out;
+  EXPECT_NE(r.out.find(fragment), std::string::npos) << what << ": expected '" << fragment << "'\n" << r.out;
+}
+
+// ---- model files ---------------------------------------------------------------------
+
+struct file_case {
+  std::string name, path, expect, key, command;
+  bool names_file = true;
+  int timeout = 20;
+};
+
+std::vector<file_case> file_cases() {
+  std::vector<file_case> cases;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(src) / corpus_dir))
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    file_case c;
+    c.name = f.stem().string();
+    c.path = corpus_dir + "/" + f.filename().string();
+    c.command = "gen {file} -o /dev/null";
+    std::ifstream in(f, std::ios::binary);
+    std::string line;
+    bool timeout_given = false;
+    while (std::getline(in, line) && line.rfind("#", 0) == 0) {
+      auto directive = [&](const std::string& d) { return line.rfind("# " + d + ":", 0) == 0; };
+      const std::string value = trim(line.substr(line.find(':') + 1));
+      if (directive("expect")) c.expect = value;
+      else if (directive("key")) c.key = value;
+      else if (directive("command")) c.command = value;
+      else if (directive("names-file")) c.names_file = value.rfind("no", 0) != 0;
+      else if (directive("timeout")) { c.timeout = std::stoi(value); timeout_given = true; }
+    }
+    if (!timeout_given && c.command.rfind("run", 0) == 0) c.timeout = 300;
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+class File : public testing::TestWithParam<file_case> {};
+
+TEST_P(File, GivesOneLineErrorAndStatus2) {
+  const file_case& c = GetParam();
+  ASSERT_FALSE(c.expect.empty()) << c.path << ": no '# expect:' line";
+  const std::string args = replace_all(replace_all(c.command, "{file}", c.path), "{work}", work);
+  const auto r = sh(args, c.timeout);
+  expect_one_line_error(r, c.expect, args);
+  if (c.names_file) {
+    const std::string where = c.path + ": " + (c.key.empty() ? "" : c.key + ": ");
+    EXPECT_NE(r.out.find("tfem: error: " + where), std::string::npos) << args << ": expected '" << where << "'\n" << r.out;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInput, File, testing::ValuesIn(file_cases()),
+                         [](const testing::TestParamInfo<file_case>& info) { return info.param.name; });
+
+// ---- command lines ------------------------------------------------------------------
+
+struct command_case {
+  int line = 0;
+  std::string args, expect;
+};
+
+std::vector<command_case> command_cases() {
+  std::vector<command_case> cases;
+  std::ifstream in(fs::path(src) / corpus_dir / "command_lines.txt");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    const auto sep = line.find(" ==> ");
+    command_case c;
+    c.line = n;
+    c.args = trim(line.substr(0, sep));
+    c.expect = sep == std::string::npos ? "" : trim(line.substr(sep + 5));
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+class CommandLine : public testing::TestWithParam<command_case> {};
+
+TEST_P(CommandLine, GivesOneLineErrorAndStatus2) {
+  const command_case& c = GetParam();
+  ASSERT_FALSE(c.expect.empty()) << "command_lines.txt:" << c.line << ": no ' ==> <fragment>'";
+  const std::string args = replace_all(c.args, "{work}", work);
+  const int timeout = args.rfind("run", 0) == 0 ? 300 : 20;
+  expect_one_line_error(sh(args, timeout), c.expect, "command_lines.txt:" + std::to_string(c.line) + ": " + args);
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInput, CommandLine, testing::ValuesIn(command_cases()),
+                         [](const testing::TestParamInfo<command_case>& info) {
+                           return "line_" + std::to_string(info.param.line);
+                         });
+
+// ---- files that cannot be in the corpus ---------------------------------------------
+
+TEST(BadInputFiles, DirectoryInsteadOfModelFile) {
+  const std::string dir = work + "/a_directory.toml";
+  fs::create_directories(dir);
+  const auto r = sh("gen " + dir + " -o /dev/null", 20);
+  expect_one_line_error(r, dir + ": is a directory", "gen " + dir);
+}
+
+TEST(BadInputFiles, NonexistentModelFile) {
+  const std::string path = work + "/does_not_exist.toml";
+  const auto r = sh("gen " + path + " -o /dev/null", 20);
+  expect_one_line_error(r, path + ": cannot open the file for reading", "gen " + path);
+}
+
+TEST(BadInputFiles, FileWithoutReadPermission) {
+  // root reads a file whatever its mode, so this can only be tested as another user.
+  if (geteuid() == 0) GTEST_SKIP() << "running as root: a file without read permission is readable";
+  const std::string path = work + "/unreadable.toml";
+  fs::copy_file(src + "/models/pendulum.toml", path, fs::copy_options::overwrite_existing);
+  ::chmod(path.c_str(), 0);
+  const auto r = sh("gen " + path + " -o /dev/null", 20);
+  ::chmod(path.c_str(), 0644);
+  expect_one_line_error(r, path + ": cannot open the file for reading", "gen " + path);
+}
+
+// ---- determinism (issue 5, item 6) --------------------------------------------------
+
+TEST(BadInputDeterminism, TwoRunsOfTheSameSceneGiveByteIdenticalTrajectories) {
+  const std::string scene = "run models/pendulum.toml --k 2 --quadrature gauss:2 --h 0.05 --T 8 --quiet --out ";
+  const std::string a = work + "/determinism_a", b = work + "/determinism_b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  const auto first = sh(scene + a, 300);
+  ASSERT_EQ(first.code, 0) << first.out;
+  const auto second = sh(scene + b, 300);
+  ASSERT_EQ(second.code, 0) << second.out;
+  const std::string csv_a = slurp(a + "/trajectory.csv"), csv_b = slurp(b + "/trajectory.csv");
+  ASSERT_EQ(std::count(csv_a.begin(), csv_a.end(), '\n'), 1 + 160);  // header, t_0 .. t_160
+  EXPECT_TRUE(csv_a == csv_b) << "trajectory.csv differs between two runs of the same scene";
+  // The generator itself is deterministic too (the cache key is the header's content).
+  const std::string h1 = work + "/determinism_1.hpp", h2 = work + "/determinism_2.hpp";
+  ASSERT_EQ(sh("gen models/pendulum.toml --k 2 --quadrature gauss:2 -o " + h1, 60).code, 0);
+  ASSERT_EQ(sh("gen models/pendulum.toml --k 2 --quadrature gauss:2 -o " + h2, 60).code, 0);
+  EXPECT_TRUE(slurp(h1) == slurp(h2));
+}
+
+}  // namespace
