@@ -1,3 +1,65 @@
 add_executable(bench_step bench_step.cpp)
 target_include_directories(bench_step PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(bench_step PRIVATE tfem_runtime benchmark::benchmark)
+
+# bench_step covers every committed stepper of generated/manifest.txt: the list is read
+# here (configure time, re-run when the manifest changes), so a new manifest line gets
+# its microbenchmark without editing bench_step.cpp.
+set(tfem_manifest ${PROJECT_SOURCE_DIR}/generated/manifest.txt)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${tfem_manifest})
+file(STRINGS ${tfem_manifest} tfem_manifest_lines REGEX "^[^#]")
+set(tfem_manifest_includes "")
+set(tfem_manifest_ids "")
+foreach(line IN LISTS tfem_manifest_lines)
+  separate_arguments(fields UNIX_COMMAND "${line}")
+  list(GET fields 0 model_file)
+  list(GET fields 1 k)
+  list(GET fields 2 quadrature)
+  get_filename_component(model ${model_file} NAME_WE)
+  string(REGEX REPLACE "[:-]" "_" quadrature_id ${quadrature})
+  set(id ${model}_k${k}_${quadrature_id})
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/generated/${id}.hpp)
+    message(FATAL_ERROR "generated/manifest.txt lists ${line}, but generated/${id}.hpp is missing")
+  endif()
+  string(APPEND tfem_manifest_includes "#include \"${id}.hpp\"\n")
+  string(APPEND tfem_manifest_ids " X(${id})")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bench_step_manifest.hpp
+     CONTENT "// Written by bench/CMakeLists.txt from generated/manifest.txt.\n#pragma once\n${tfem_manifest_includes}#define TFEM_MANIFEST_STEPPERS(X)${tfem_manifest_ids}\n")
+target_include_directories(bench_step PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+
+# tfem_bench: the work-precision study (`tfem bench`), against Boost.Odeint (headers) and
+# SUNDIALS CVODE (libsundials-dev 6.x). Its steppers are generated at build time like a
+# user's, from the model files: cG(k) + gauss:k for k = 1..6 and the k = 1 variants.
+find_package(Boost 1.70 QUIET)
+find_path(SUNDIALS_CVODE_INCLUDE cvode/cvode.h)
+find_library(SUNDIALS_CVODE_LIB sundials_cvode)
+find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial)
+if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NVECSERIAL_LIB)
+  set(wp_steppers "")
+  foreach(model pendulum double_pendulum)
+    foreach(k 1 2 3 4 5 6)
+      tfem_add_stepper(wp_${model}_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE gauss:${k})
+      list(APPEND wp_steppers wp_${model}_k${k}_gauss_${k})
+    endforeach()
+    foreach(rule midpoint discrete-gradient)
+      string(REPLACE "-" "_" rule_id ${rule})
+      tfem_add_stepper(wp_${model}_k1_${rule_id} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K 1 QUADRATURE ${rule})
+      list(APPEND wp_steppers wp_${model}_k1_${rule_id})
+    endforeach()
+  endforeach()
+  # `exact` needs a separable H = T(p) + V(q): the pendulum only.
+  tfem_add_stepper(wp_pendulum_k1_exact MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE exact)
+  list(APPEND wp_steppers wp_pendulum_k1_exact)
+
+  add_executable(tfem_bench
+    main.cpp sweeps.cpp timing.cpp reference.cpp
+    tfem_pendulum.cpp tfem_double_pendulum.cpp
+    peers_odeint.cpp peers_cvode.cpp
+    handwritten_compare.cpp
+    output_csv_plot.cpp output_summary.cpp)
+  target_include_directories(tfem_bench PRIVATE ${SUNDIALS_CVODE_INCLUDE})
+  target_link_libraries(tfem_bench PRIVATE ${wp_steppers} Boost::headers ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB})
+else()
+  message(STATUS "tfem_bench not built: needs libboost-dev and libsundials-dev (cvode, nvecserial)")
+endif()

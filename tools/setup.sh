@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(g++ cmake make pkg-config
           libginac-dev libcln-dev libeigen3-dev libtoml11-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libbenchmark-dev libboost-dev)
+          libgtest-dev libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -109,15 +109,17 @@ constexpr bool is_eliminated() {
 struct Worst {
   const char* what;
   double ratio = 0.0, err = 0.0, tol = 0.0;
+  long n = 0;
   void add(double e, double t) {
-    if (e / t > ratio) {
+    if (n++ == 0 || e / t > ratio) {
       ratio = e / t;
       err = e;
       tol = t;
     }
   }
   void print(const char* stem) const {
-    std::printf("[   STAT   ] %-36s %-28s max err/tol = %.3g (err %.3g, tol %.3g)\n", stem, what, ratio, err, tol);
+    std::printf("[   STAT   ] %-36s %-30s max err/tol = %-9.3g (err %.3g, tol %.3g; %ld entries)\n", stem, what, ratio,
+                err, tol, n);
   }
 };
 
@@ -187,6 +189,11 @@ void check_scheme(const char* stem, unsigned seed) {
     in_pattern[a][b] = 1 + e;  // 1-based index into hs / hv
   }
 
+  // Pattern entries whose assembled value and FD were exactly zero at every test point
+  // (structurally zero after all: harmless, only wasted work; reported, not a failure).
+  std::array<std::array<bool, nrow>, nrow> always_zero;
+  for (auto& row : always_zero) row.fill(true);
+
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> Uz(-2.0, 2.0), Ud(-0.1, 0.1), Usmall(0.5e-5, 2e-5), Ularge(0.1, 0.5);
   std::bernoulli_distribution coin(0.5);
@@ -194,7 +201,7 @@ void check_scheme(const char* stem, unsigned seed) {
   constexpr bool guarded = has_guard<S>::value;
   const int n_trials = guarded ? 2 * kPoints : kPoints;
 
-  Worst wK{"K vs FD(residual)"}, wH{elim ? "force_jacobian vs FD(force)" : "Hessian vs FD(gradient)"},
+  Worst wK[3] = {{"K vs FD(residual)"}, {"K vs FD(residual), small d"}, {"K vs FD(residual), large d"}}, wH{elim ? "force_jacobian vs FD(force)" : "Hessian vs FD(gradient)"},
       wZ{"outside pattern: |FD|"}, wG{"gradient vs FD(hamiltonian)"};
 
   for (int trial = 0; trial < n_trials; ++trial) {
@@ -258,7 +265,7 @@ void check_scheme(const char* stem, unsigned seed) {
       const double ktol = kJacobianTol * std::max(1.0, kmax) + kNoiseUlps * kEps * std::max(1.0, rmax) / (0.5 * twoes[j]);
       for (int i = 0; i < nu; ++i) {
         const double err = std::fabs(K[j * nu + i] - Kfd[j * nu + i]);
-        wK.add(err, ktol);
+        wK[static_cast<int>(regime)].add(err, ktol);
         EXPECT_LE(err, ktol) << "K(" << i << ", " << j << ") = " << K[j * nu + i] << ", FD " << Kfd[j * nu + i];
       }
     }
@@ -364,6 +371,7 @@ void check_scheme(const char* stem, unsigned seed) {
             const double htol = kJacobianTol * std::max(1.0, hmax) + kNoiseUlps * kEps * std::max(1.0, umax) / e;
             const double err = std::fabs(hs[in_pattern[a][b] - 1] - Ufd[a][b]);
             wH.add(err, htol);
+            if (hs[in_pattern[a][b] - 1] != 0.0 || Ufd[a][b] != 0.0) always_zero[a][b] = false;
             EXPECT_LE(err, htol) << (elim ? "force Jacobian" : "Hessian") << " (" << a << ", " << b << ") = "
                                  << hs[in_pattern[a][b] - 1] << ", FD " << Ufd[a][b] << " at " << at;
           } else {
@@ -376,9 +384,20 @@ void check_scheme(const char* stem, unsigned seed) {
         }
     }
   }
-  wK.print(stem);
+  if (guarded) {
+    wK[1].print(stem);
+    wK[2].print(stem);
+  } else {
+    wK[0].print(stem);
+  }
   wH.print(stem);
   wZ.print(stem);
+  std::printf("[   STAT   ] %-36s pattern entries zero at all points:", stem);
+  int n_zero = 0;
+  for (int a = 0; a < nrow; ++a)
+    for (int b = 0; b < nrow; ++b)
+      if (in_pattern[a][b] && always_zero[a][b]) std::printf(" (%d, %d)", a, b), ++n_zero;
+  std::printf(n_zero ? "\n" : " none\n");
   wG.print(stem);
 }
 
