@@ -22,6 +22,9 @@ endif()
 
 add_subdirectory(runtime)
 add_subdirectory(generator)
+if(TFEM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # tfem_add_stepper() for this build and for users (cmake/TfemStepper.cmake).
 set(TFEM_EXECUTABLE $<TARGET_FILE:tfem>)

@@ -125,7 +125,8 @@ class hand_gauss2 {
       residual(true);
       for (int i = 0; i < 2; ++i)
         for (int j = 0; j < 2; ++j)
-          K.block<4, 4>(4 * i, 4 * j) = (i == j ? Eigen::Matrix<double, 4, 4>::Identity() : Eigen::Matrix<double, 4, 4>::Zero()) - (h * a[i][j]) * J[j];
+          K.block<4, 4>(4 * i, 4 * j) = -(h * a[i][j]) * J[j];
+      K.diagonal().array() += 1.0;
       dx = K.partialPivLu().solve(R);
       Z -= dx;
       if (dx.lpNorm<Eigen::Infinity>() <= limits.increment) {

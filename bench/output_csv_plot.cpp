@@ -43,15 +43,19 @@ bool plot_problem(const std::string& problem, const std::vector<record>& records
      << "set title 'work-precision: " << problem << " (final-state error, max norm, vs quad-precision reference)'\n"
      << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n"
      << "set xlabel 'CPU time per run [s]'\nset ylabel 'final error'\n"
-     << "set grid\nset key outside right top\n";
+     << "set grid\nset key outside right top noenhanced\nset termoption noenhanced\n";
   gp << "plot ";
-  int tfem_index = 0, peer_index = 0;
+  // tfem: solid lines, filled points, warm-to-cold colours by k; peers: dashed, open
+  // points, their own colours. gnuplot's default palette has only 8 colours.
+  static const char* tfem_colours[] = {"#e41a1c", "#ff7f00", "#a65628", "#984ea3", "#377eb8",
+                                       "#4daf4a", "#000000", "#f781bf", "#999999"};
+  static const char* peer_colours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#666666"};
+  std::size_t tfem_index = 0, peer_index = 0;
   for (std::size_t i = 0; i < order.size(); ++i) {
-    // tfem: solid lines with filled points; peers: dashed, open points.
     const bool is_tfem = tfem[order[i]];
-    const int colour = is_tfem ? ++tfem_index : ++peer_index;
+    const char* colour = is_tfem ? tfem_colours[tfem_index++ % 9] : peer_colours[peer_index++ % 7];
     gp << (i ? ", \\\n     " : "") << "$d" << i << " using 1:2 with linespoints title '" << order[i] << "' lw 2 "
-       << (is_tfem ? "dt 1 pt 7 lc " + std::to_string(colour) : "dt 2 pt 6 lc " + std::to_string(colour + 8));
+       << (is_tfem ? "dt 1 pt 7" : "dt 2 pt 6") << " lc rgb '" << colour << "'";
   }
   gp << "\n";
   gp.close();

@@ -49,9 +49,11 @@ void add_fixed_rk4(const Problem& p, const test_case& c, const std::vector<long>
                        auto system = [&](const state_of<Problem>& x, state_of<Problem>& dx, double) {
                          p.rhs(x.data(), dx.data());
                        };
-                       // n steps of exactly h: integrate_n_steps does not accumulate t.
-                       return odeint::integrate_n_steps(odeint::runge_kutta4<state_of<Problem>>(), system, z, 0.0, h,
-                                                        std::size_t(n), observe);
+                       // n steps of exactly h (integrate_n_steps does not accumulate t; it
+                       // returns the end time, not a count).
+                       odeint::integrate_n_steps(odeint::runge_kutta4<state_of<Problem>>(), system, z, 0.0, h,
+                                                 std::size_t(n), observe);
+                       return n;
                      });
                    }});
   }
@@ -93,9 +95,10 @@ void add_symplectic(const pendulum& p, const test_case& c, const std::vector<lon
                        o.energy_error = std::fmax(o.energy_error, std::fabs(p.energy(z) - H0));
                      };
                      odeint::symplectic_rkn_sb3a_mclachlan<coordinate> stepper;
-                     o.steps = long(odeint::integrate_n_steps(stepper, std::make_pair(std::ref(dq), std::ref(dp)),
-                                                              std::make_pair(std::ref(q), std::ref(mom)), 0.0, h,
-                                                              std::size_t(n), observe));
+                     odeint::integrate_n_steps(stepper, std::make_pair(std::ref(dq), std::ref(dp)),
+                                               std::make_pair(std::ref(q), std::ref(mom)), 0.0, h, std::size_t(n),
+                                               observe);
+                     o.steps = n;
                      o.z_end = {q[0], mom[0]};
                      return o;
                    }});

@@ -14,10 +14,20 @@
 #include "problems.hpp"
 #include "timing.hpp"
 
+using quad = boost::multiprecision::cpp_bin_float_quad;
+
+// odeint finds the scalar of a state by following value_type, and a multiprecision number
+// names itself as its value_type, so the chain never ends: say where it does.
+namespace boost::numeric::odeint {
+template <std::size_t N>
+struct norm_result_type<std::array<quad, N>> {
+  using type = quad;
+};
+}  // namespace boost::numeric::odeint
+
 namespace bench {
 namespace {
 
-using quad = boost::multiprecision::cpp_bin_float_quad;
 namespace odeint = boost::numeric::odeint;
 
 template <class Problem>

@@ -26,10 +26,10 @@ void add_tfem_double_pendulum_tasks(const test_case& c, const sweep_options& opt
   add_tfem_tasks<g::double_pendulum_k1_midpoint::scheme>(p, c.T, order2, out);
   add_tfem_tasks<g::double_pendulum_k1_discrete_gradient::scheme>(p, c.T, order2, out);
   add_tfem_tasks<g::double_pendulum_k2_gauss_2::scheme>(p, c.T, counts(10, 2560, r), out);
-  add_tfem_tasks<g::double_pendulum_k3_gauss_3::scheme>(p, c.T, counts(5, 640, r), out);
-  add_tfem_tasks<g::double_pendulum_k4_gauss_4::scheme>(p, c.T, counts(4, 256, r), out);
-  add_tfem_tasks<g::double_pendulum_k5_gauss_5::scheme>(p, c.T, counts(4, 128, r), out);
-  add_tfem_tasks<g::double_pendulum_k6_gauss_6::scheme>(p, c.T, counts(4, 128, r), out);
+  add_tfem_tasks<g::double_pendulum_k3_gauss_3::scheme>(p, c.T, counts(5, 1280, r), out);
+  add_tfem_tasks<g::double_pendulum_k4_gauss_4::scheme>(p, c.T, counts(4, 512, r), out);
+  add_tfem_tasks<g::double_pendulum_k5_gauss_5::scheme>(p, c.T, counts(4, 256, r), out);
+  add_tfem_tasks<g::double_pendulum_k6_gauss_6::scheme>(p, c.T, counts(4, 256, r), out);
 }
 
 }  // namespace bench

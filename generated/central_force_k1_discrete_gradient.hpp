@@ -69,8 +69,8 @@ struct scheme {
 
   // Structurally nonzero entries (row, column) of the Hessian of H in z = (q, p);
   // only these are computed and assembled.
-  static constexpr int n_hessian = 13;
-  static constexpr std::array<std::array<int, 2>, n_hessian> hessian_pattern{{{0, 0}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 0}, {2, 1}, {2, 2}, {2, 3}, {3, 0}, {3, 1}, {3, 2}, {3, 3}}};
+  static constexpr int n_hessian = 7;
+  static constexpr std::array<std::array<int, 2>, n_hessian> hessian_pattern{{{0, 0}, {0, 2}, {0, 3}, {2, 0}, {2, 2}, {3, 0}, {3, 3}}};
   // Position of entry (a, b) in hessian_pattern, or -1 if it is structurally zero.
   static constexpr int hessian_index(int a, int b) {
     for (int e = 0; e < n_hessian; ++e)
@@ -145,16 +145,10 @@ struct scheme {
     hs[0] = Hqq(0, 0);
     hs[1] = -w0[0];
     hs[2] = -w0[1];
-    hs[3] = 0.0;
-    hs[4] = 0.0;
-    hs[5] = -w0[0];
-    hs[6] = 0.0;
-    hs[7] = Minv(0, 0);
-    hs[8] = Minv(0, 1);
-    hs[9] = -w0[1];
-    hs[10] = 0.0;
-    hs[11] = Minv(1, 0);
-    hs[12] = Minv(1, 1);
+    hs[3] = -w0[0];
+    hs[4] = Minv(0, 0);
+    hs[5] = -w0[1];
+    hs[6] = Minv(1, 1);
     return 0;
   }
 
@@ -226,7 +220,7 @@ struct scheme {
     const bool small_step = dmax <= guard_fraction * (1.0 + zmax);
     if (dd > 0.0 && small_step) {
       for (int l = 0; l < 8; ++l) {
-        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1];
+        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
         for (int i = 0; i < n_state; ++i) zl[i] = z1[i] + guard_nodes[l] * d[i];
         const int fl = Kg ? gradient_hessian(P, zl, gl, hl) : gradient(P, zl, gl);
         if (fl) return fl;

@@ -285,7 +285,7 @@ struct scheme {
     const bool small_step = dmax <= guard_fraction * (1.0 + zmax);
     if (dd > 0.0 && small_step) {
       for (int l = 0; l < 8; ++l) {
-        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1];
+        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
         for (int i = 0; i < n_state; ++i) zl[i] = z1[i] + guard_nodes[l] * d[i];
         const int fl = Kg ? gradient_hessian(P, zl, gl, hl) : gradient(P, zl, gl);
         if (fl) return fl;

@@ -46,6 +46,7 @@ curve error_curve(const std::string& name, const std::string& label, const setti
       c.note = "h = " + std::to_string(h) + ": " + r.message;
     }
     c.y.push_back(r.l2_z);
+    c.y_nodal.push_back(r.l2_z_nodes);
   }
   return c;
 }
@@ -78,6 +79,14 @@ series time_series(const std::string& name, std::size_t steps) {
   out.H.resize(steps + 1, NAN);
   out.y1.resize(steps + 1, NAN);
   return out;
+}
+
+curve time_curve(const std::string& name, const std::string& label, const std::vector<double>& y) {
+  curve c;
+  c.name = name;
+  c.label = label;
+  c.y = y;
+  return c;
 }
 
 // Half the reference step: how far the reference itself is from the truth.
@@ -151,10 +160,10 @@ double_pendulum_results double_pendulum(const settings& s) {
   f14.y_name = "H";
   f14.log_log = false;
   for (std::size_t n = 0; n <= steps; ++n) f14.x.push_back(double(n) * fig14_h);
-  f14.curves.push_back({"midpoint", "1 Gauss point (midpoint)", mid.H});
-  f14.curves.push_back({"gauss:2", "2 Gauss points", g2.H});
-  f14.curves.push_back({"gauss:3", "3 Gauss points", g3.H});
-  f14.curves.push_back({"discrete-gradient", "modified quadrature (47)", dg.H});
+  f14.curves.push_back(time_curve("midpoint", "1 Gauss point (midpoint)", mid.H));
+  f14.curves.push_back(time_curve("gauss:2", "2 Gauss points", g2.H));
+  f14.curves.push_back(time_curve("gauss:3", "3 Gauss points", g3.H));
+  f14.curves.push_back(time_curve("discrete-gradient", "modified quadrature (47)", dg.H));
 
   figure f15;
   f15.id = "fig15";
@@ -170,9 +179,9 @@ double_pendulum_results double_pendulum(const settings& s) {
     ref(t, z);
     y_ref.push_back(-reference_scheme::parameters{}.l * std::cos(z[0]));
   }
-  f15.curves.push_back({"reference", "reference cG(6) gauss:6", y_ref});
-  f15.curves.push_back({"gauss:3", "3 Gauss points", g3.y1});
-  f15.curves.push_back({"midpoint", "1 Gauss point (midpoint)", mid.y1});
+  f15.curves.push_back(time_curve("reference", "reference cG(6) gauss:6", y_ref));
+  f15.curves.push_back(time_curve("gauss:3", "3 Gauss points", g3.y1));
+  f15.curves.push_back(time_curve("midpoint", "1 Gauss point (midpoint)", mid.y1));
   f15.gnuplot_extra = "set yrange [-1.1:1.1]\n";
 
   res.figures = {f13, f14, f15};

@@ -23,6 +23,9 @@ struct run_errors {
   double l2_q = NAN;       // (36), generalized displacements
   double l2_p = NAN;       // (36), generalized momenta
   double l2_z = NAN;       // (53), M = identity
+  // The same norms from the nodal values only, (sum_n h e(t_n)^2)^{1/2}: the rate the
+  // paper's figures would show if its norm had been sampled at the nodes (diagnosis).
+  double l2_q_nodes = NAN, l2_p_nodes = NAN, l2_z_nodes = NAN;
   double e_H = NAN;        // (37)
   double max_abs_dH = NAN;
 };
@@ -45,10 +48,13 @@ run_errors measure_run(double T, double h_target, const Reference& reference, co
   std::vector<std::array<double, nodes>> M(rule.nodes.size());
   for (std::size_t g = 0; g < rule.nodes.size(); ++g) Scheme::shape(rule.nodes[g], M[g].data());
 
-  double int_q = 0, int_p = 0;
+  double int_q = 0, int_p = 0, sum_q = 0, sum_p = 0;
   const auto r = tfem::integrate_n_steps(stepper, z, 0.0, h, steps, [&](const auto& zn, double t) {
     energy(zn, t);
     if (t == 0) return;
+    double zs_node[n_state];
+    reference(t, zs_node);
+    for (int i = 0; i < n_state; ++i) (i < n ? sum_q : sum_p) += h * (zn[i] - zs_node[i]) * (zn[i] - zs_node[i]);
     const auto& element = stepper.last_element();
     const double t_start = t - h;
     for (std::size_t g = 0; g < rule.nodes.size(); ++g) {
@@ -70,6 +76,9 @@ run_errors measure_run(double T, double h_target, const Reference& reference, co
   out.l2_q = std::sqrt(int_q);
   out.l2_p = std::sqrt(int_p);
   out.l2_z = std::sqrt(int_q + int_p);
+  out.l2_q_nodes = std::sqrt(sum_q);
+  out.l2_p_nodes = std::sqrt(sum_p);
+  out.l2_z_nodes = std::sqrt(sum_q + sum_p);
   out.e_H = energy.e_H();
   out.max_abs_dH = energy.max_abs_dH();
   return out;

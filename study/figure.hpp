@@ -15,6 +15,9 @@ struct curve {
   std::optional<double> slope;   // nullopt when fitted but at the round-off floor
   int points_fitted = 0;
   std::string note;              // e.g. why a run stopped
+  // Optional: the same norm from nodal values only (error_norms.hpp); in the CSV, not plotted.
+  std::vector<double> y_nodal;
+  std::optional<double> slope_nodal;
 };
 
 struct figure {

@@ -22,9 +22,9 @@ std::vector<figure> pendulum_k2(const settings& s) {
 
   figure f6 = convergence_figure("fig6", "Fig. 6: pendulum, cG(2), L2 error (36) of q", "||q_h - q_*||_{L2(0,8)}",
                                  s.pendulum_h, floor_relative * pendulum_reference_norm<g1>(s, 0));
-  f6.curves.push_back(make_curve("gauss:1", "1 Gauss point", r1, &run_errors::l2_q));
-  f6.curves.push_back(make_curve("gauss:2", "2 Gauss points", r2, &run_errors::l2_q));
-  f6.curves.push_back(make_curve("gauss:3", "3 Gauss points", r3, &run_errors::l2_q));
+  f6.curves.push_back(make_curve("gauss:1", "1 Gauss point", r1, &run_errors::l2_q, &run_errors::l2_q_nodes));
+  f6.curves.push_back(make_curve("gauss:2", "2 Gauss points", r2, &run_errors::l2_q, &run_errors::l2_q_nodes));
+  f6.curves.push_back(make_curve("gauss:3", "3 Gauss points", r3, &run_errors::l2_q, &run_errors::l2_q_nodes));
 
   figure f7 = convergence_figure("fig7", "Fig. 7: pendulum, cG(2), energy error (37)", "e_H", s.pendulum_h,
                                  floor_relative * pendulum_energy_scale<g1>());

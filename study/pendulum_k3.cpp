@@ -23,9 +23,9 @@ std::vector<figure> pendulum_k3(const settings& s) {
 
   figure f8 = convergence_figure("fig8", "Fig. 8: pendulum, cG(3), L2 error (36) of q", "||q_h - q_*||_{L2(0,8)}",
                                  s.pendulum_h, floor_relative * pendulum_reference_norm<g1>(s, 0));
-  f8.curves.push_back(make_curve("gauss:1", "1 Gauss point", r1, &run_errors::l2_q));
-  f8.curves.push_back(make_curve("gauss:2", "2 Gauss points", r2, &run_errors::l2_q));
-  f8.curves.push_back(make_curve("gauss:3", "3 Gauss points", r3, &run_errors::l2_q));
+  f8.curves.push_back(make_curve("gauss:1", "1 Gauss point", r1, &run_errors::l2_q, &run_errors::l2_q_nodes));
+  f8.curves.push_back(make_curve("gauss:2", "2 Gauss points", r2, &run_errors::l2_q, &run_errors::l2_q_nodes));
+  f8.curves.push_back(make_curve("gauss:3", "3 Gauss points", r3, &run_errors::l2_q, &run_errors::l2_q_nodes));
 
   figure f9 = convergence_figure("fig9", "Fig. 9: pendulum, cG(3), energy error (37)", "e_H", s.pendulum_h,
                                  floor_relative * pendulum_energy_scale<g1>());

@@ -56,14 +56,17 @@ double pendulum_energy_scale() {
 }
 
 // Picks one measure out of a sweep as a curve of a figure.
-template <class Field>
-curve make_curve(const std::string& name, const std::string& label, const std::vector<run_errors>& runs,
-                 Field field, bool fitted = true) {
+// With `nodal`, also the nodal-sample version of the norm (not plotted).
+inline curve make_curve(const std::string& name, const std::string& label, const std::vector<run_errors>& runs,
+                        double run_errors::*field, double run_errors::*nodal = nullptr) {
   curve c;
   c.name = name;
   c.label = label;
-  c.fitted = fitted;
-  for (const run_errors& r : runs) c.y.push_back(r.ok ? r.*field : NAN);
+  c.fitted = true;
+  for (const run_errors& r : runs) {
+    c.y.push_back(r.ok ? r.*field : NAN);
+    if (nodal) c.y_nodal.push_back(r.ok ? r.*nodal : NAN);
+  }
   return c;
 }
 

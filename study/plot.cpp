@@ -41,6 +41,8 @@ void write_csv(const figure& f, const std::string& dir) {
   std::ofstream out(path);
   out << f.x_name;
   for (const curve& c : f.curves) out << "," << c.name;
+  for (const curve& c : f.curves)
+    if (!c.y_nodal.empty()) out << "," << c.name << " (nodal)";
   out << "\n";
   char buf[40];
   for (std::size_t i = 0; i < f.x.size(); ++i) {
@@ -48,6 +50,12 @@ void write_csv(const figure& f, const std::string& dir) {
     out << buf;
     for (const curve& c : f.curves) {
       if (std::isfinite(c.y[i])) std::snprintf(buf, sizeof buf, ",%.17g", c.y[i]);
+      else std::snprintf(buf, sizeof buf, ",nan");
+      out << buf;
+    }
+    for (const curve& c : f.curves) {
+      if (c.y_nodal.empty()) continue;
+      if (std::isfinite(c.y_nodal[i])) std::snprintf(buf, sizeof buf, ",%.17g", c.y_nodal[i]);
       else std::snprintf(buf, sizeof buf, ",nan");
       out << buf;
     }
@@ -77,7 +85,13 @@ std::string plot_png(const figure& f, const std::string& dir) {
       gp << (c ? ", \\\n     " : "") << "'" << f.id << ".csv' using 1:" << c + 2 << " with " << points
          << " lw 2 title " << gp_string(legend(f.curves[c]));
     }
-    if (f.floor > 0)
+    // The floor line only where some curve comes within a factor 100 of it (else it would
+    // only stretch the axis).
+    double lowest = INFINITY;
+    for (const curve& c : f.curves)
+      for (double y : c.y)
+        if (std::isfinite(y)) lowest = std::fmin(lowest, y);
+    if (f.floor > 0 && lowest < 100 * f.floor)
       gp << ", \\\n     " << f.floor << " with lines dt 2 lc 'gray' title 'round-off floor (not fitted)'";
     gp << "\n";
     if (!gp) return script + ": cannot write";

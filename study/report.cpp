@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include "slopes.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -38,8 +40,8 @@ const paper_claim claims[] = {
     {"fig5", "trapezoidal", "2", 2.0},
     {"fig5", "gauss:2", "4", 4.0},
     {"fig5", "gauss:3", "floor (indistinguishable from exact)", std::nullopt, true,
-     "the energy error of N-point Gauss is O(h^{2N}), 6 here: above the floor at the large steps, it "
-     "reaches the floor only below h ~ 0.02; the paper's floor (log e_H ~ -24, i.e. e_H ~ 4e-11) hid it"},
+     "the energy error of N-point Gauss is O(h^{2N}), h^6 here, so at the larger steps it is still "
+     "above round-off; the paper's floor log e_H ~ -24 (natural log: e_H ~ 4e-11) hid most of it"},
     {"fig5", "exact", "floor", std::nullopt, true},
     {"fig6", "gauss:1", "2", 2.0},
     {"fig6", "gauss:2", "3", 3.0},
@@ -50,8 +52,13 @@ const paper_claim claims[] = {
     {"fig7", "gauss:4", "almost indistinguishable from exact", std::nullopt, true,
      "O(h^8) energy error: above the floor at the largest steps only"},
     {"fig7", "gauss:8", "exact (stand-in: gauss:8)", std::nullopt, true},
-    {"fig8", "gauss:1", "2", 2.0},
-    {"fig8", "gauss:2", "4", 4.0},
+    {"fig8", "gauss:1", "2", 2.0, false,
+     "(36) integrates the cubic between the nodes, and one force sample drives it: z' = h f(z(1/2)) K(alpha, 1/2), "
+     "K the reproducing kernel of P2, so z_h is O(h) off inside each element while its nodes are the midpoint "
+     "rule's (nodal slope 2, the paper's value)"},
+    {"fig8", "gauss:2", "4", 4.0, false,
+     "two force samples fix the cubic only up to O(h^3) between the nodes; the nodes are O(h^4) (nodal slope "
+     "4, the paper's value), so the paper's 4 is the nodal rate"},
     {"fig8", "gauss:3", "4", 4.0},
     {"fig9", "gauss:1", "(no number)", std::nullopt},
     {"fig9", "gauss:2", "(no number)", std::nullopt},
@@ -126,6 +133,12 @@ void write_json(const std::string& dir, const std::vector<figure>& figures, cons
       if (c.slope) j[f.id][c.name] = std::round(*c.slope * 1000) / 1000;
       else j[f.id][c.name] = "floor";
     }
+  for (const figure& f : figures)  // the nodal-sample norms, for comparison (not (36))
+    for (const curve& c : f.curves) {
+      if (!c.fitted || c.y_nodal.empty()) continue;
+      if (c.slope_nodal) j[f.id + "_nodal"][c.name] = std::round(*c.slope_nodal * 1000) / 1000;
+      else j[f.id + "_nodal"][c.name] = "floor";
+    }
   for (const blowup& b : dp.fig14) {
     auto& e = j["fig14"][b.scheme];
     e["max_abs_dH"] = b.max_abs_dH;
@@ -144,18 +157,21 @@ void write_markdown(const std::string& dir, const settings& s, const std::vector
   md << "# Fitted slopes of the study (tfem study" << (s.quick ? " --quick" : "") << ")\n\n"
      << "Least-squares slopes on log-log axes over the points above the round-off floor (" << floor_relative
      << " times the size of the measured quantity: ||q_*||, ||p_*||, ||z_*|| in L2(0,T), or m g l T for "
-     << "(37)); \"floor\": fewer than " << 3 << " points above it. Norms (36), (53) integrate over the "
+     << "(37)); \"floor\": fewer than " << min_points_for_slope << " points above it. Norms (36), (53) integrate over the "
      << "element polynomials, so they see z_h between the nodes (ERRATA.md). Pendulum: T = 8, "
      << s.pendulum_h.size() << " step sizes " << fmt("%.3g", s.pendulum_h.front()) << " ... "
      << fmt("%.3g", s.pendulum_h.back()) << ", exact Jacobi-elliptic reference. Double pendulum: T = 1.5, "
      << s.double_pendulum_h.size() << " step sizes " << fmt("%.3g", s.double_pendulum_h.front()) << " ... "
      << fmt("%.3g", s.double_pendulum_h.back()) << ", cG(6) gauss:6 reference (reference.md).\n\n"
-     << "| figure | scheme | measured slope | paper | agreement |\n| --- | --- | --- | --- | --- |\n";
+     << "\"nodal\": the slope of the same norm from the nodal values only, (sum_n h e(t_n)^2)^{1/2}, "
+     << "for comparison (it is not (36)).\n\n"
+     << "| figure | scheme | measured slope | nodal | paper | agreement |\n| --- | --- | --- | --- | --- | --- |\n";
   for (const paper_claim& p : claims) {
     const figure* f = nullptr;
     const curve* c = find_curve(figures, p.fig, p.curve, &f);
     if (!c) continue;
-    md << "| " << p.fig << " | " << p.curve << " | " << measured_text(*c) << " | " << p.text << " | "
+    const std::string nodal = c->y_nodal.empty() ? "" : c->slope_nodal ? fmt("%.2f", *c->slope_nodal) : "floor";
+    md << "| " << p.fig << " | " << p.curve << " | " << measured_text(*c) << " | " << nodal << " | " << p.text << " | "
        << verdict(p, *f, *c) << " |\n";
   }
   for (const blowup& b : dp.fig14) {
@@ -164,13 +180,13 @@ void write_markdown(const std::string& dir, const settings& s, const std::vector
                         : b.scheme == "gauss:3" ? "no blow-up up to t = 15"
                         : b.scheme == "discrete-gradient" ? "(not in Fig. 14; (47) conserves H exactly)"
                                                           : "(no statement)";
-    std::string measured = "max |H - H0| = " + fmt("%.3g", b.max_abs_dH) +
+    std::string measured = "max abs(H - H0) = " + fmt("%.3g", b.max_abs_dH) +
                            (b.t_exceeds >= 0 ? ", exceeds 1 at t = " + fmt("%.2f", b.t_exceeds) : ", never exceeds 1") +
                            (b.status != "ok" ? "; stopped: " + b.status : "");
     std::string agree = "-";
     if (b.scheme == "midpoint") agree = blew ? "agrees" : "differs: no blow-up";
     if (b.scheme == "gauss:3") agree = blew ? "differs: blows up" : "agrees";
-    md << "| fig14 (h = 0.05) | " << b.scheme << " | " << measured << " | " << paper << " | " << agree << " |\n";
+    md << "| fig14 (h = 0.05) | " << b.scheme << " | " << measured << " | | " << paper << " | " << agree << " |\n";
   }
   std::ofstream out(dir + "/slopes.md");
   out << md.str();

@@ -23,17 +23,23 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 }
 
 void fit_slopes(figure& f) {
+  // Slope over the points above the floor, or nullopt if too few; their number in `used`.
+  auto fit = [&](const std::vector<double>& values, int& used) -> std::optional<double> {
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < f.x.size() && i < values.size(); ++i)
+      if (std::isfinite(values[i]) && values[i] > f.floor) {
+        x.push_back(f.x[i]);
+        y.push_back(values[i]);
+      }
+    used = static_cast<int>(x.size());
+    if (used < min_points_for_slope) return std::nullopt;
+    return log_log_slope(x, y);
+  };
   for (curve& c : f.curves) {
     if (!c.fitted) continue;
-    std::vector<double> x, y;
-    for (std::size_t i = 0; i < f.x.size(); ++i)
-      if (std::isfinite(c.y[i]) && c.y[i] > f.floor) {
-        x.push_back(f.x[i]);
-        y.push_back(c.y[i]);
-      }
-    c.points_fitted = static_cast<int>(x.size());
-    if (c.points_fitted >= min_points_for_slope) c.slope = log_log_slope(x, y);
-    else c.slope.reset();
+    c.slope = fit(c.y, c.points_fitted);
+    int unused = 0;
+    if (!c.y_nodal.empty()) c.slope_nodal = fit(c.y_nodal, unused);
   }
 }
 

@@ -1,5 +1,7 @@
 #include "derive.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <sstream>
 
@@ -16,6 +18,38 @@ const std::set<std::string>& allowed_functions() {
   return f;
 }
 
+// GiNaC's parser is recursive descent: each '(' and each unary sign (which parses the rest
+// of its parenthesised group) costs stack frames, and 10^4 of them overflowed the stack
+// (bad_input/deep_nesting_*). Reject deeper nesting, counted conservatively, before parsing.
+constexpr int max_expression_nesting = 200;
+
+int expression_nesting(const std::string& text) {
+  std::vector<int> unary{0};  // unary signs seen in each open group
+  int depth = 1, deepest = 1;
+  bool operand_expected = true;  // a sign here is unary
+  for (const char c : text) {
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') continue;
+    if (c == '(') {
+      unary.push_back(0);
+      ++depth;
+      operand_expected = true;
+    } else if (c == ')') {
+      if (unary.size() > 1) {
+        depth -= 1 + unary.back();
+        unary.pop_back();
+      }
+      operand_expected = false;
+    } else if ((c == '+' || c == '-') && operand_expected) {
+      ++unary.back();
+      ++depth;
+    } else {
+      operand_expected = c == '+' || c == '-' || c == '*' || c == '/' || c == '^' || c == ',';
+    }
+    deepest = std::max(deepest, depth);
+  }
+  return deepest;
+}
+
 class expression_reader {
  public:
   expression_reader(const model& m, GiNaC::symtab table) : m_(m), table_(std::move(table)) {}
@@ -26,6 +60,9 @@ class expression_reader {
     GiNaC::symtab t;
     for (const auto& kv : table_)
       if (allowed.count(kv.first) || kv.first == "pi") t.insert(kv);
+    if (expression_nesting(text) > max_expression_nesting)
+      throw input_error(m_.file, key, "expression nested too deeply (parentheses and signs, at most " +
+                                          std::to_string(max_expression_nesting) + " levels)");
     ex e;
     try {
       GiNaC::parser reader(t, true);
@@ -55,23 +92,38 @@ class expression_reader {
     return e;
   }
 
+  // The checks of parse(), for an expression derived from the one at `key`: derivatives
+  // can bring in what the text did not have, e.g. d/dq (-1)^q = I*pi*(-1)^q, which the
+  // emitter rejected with "cxx_literal: complex number" and no file or key.
+  void check_derived(const ex& e, const std::string& key) const { check(e, key, " in its derivatives"); }
+
  private:
-  void check(const ex& e, const std::string& key) const {
+  void check(const ex& e, const std::string& key, const char* where = "") const {
     if (GiNaC::is_a<GiNaC::function>(e)) {
       const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
       if (!allowed_functions().count(name) && name != "sqrt")
-        throw input_error(m_.file, key, "function '" + name + "' is not supported (allowed: sin cos tan exp log sqrt sinh cosh tanh asin acos atan)");
+        throw input_error(m_.file, key, "function '" + name + "' is not supported (allowed: sin cos tan exp log sqrt sinh cosh tanh asin acos atan)" + where);
     } else if (GiNaC::is_a<GiNaC::numeric>(e)) {
-      if (!GiNaC::ex_to<GiNaC::numeric>(e).is_real())
-        throw input_error(m_.file, key, "complex numbers are not supported");
+      const GiNaC::numeric& x = GiNaC::ex_to<GiNaC::numeric>(e);
+      if (!x.is_real()) throw input_error(m_.file, key, std::string("complex numbers are not supported") + where);
+      // 1e400 became `inf` in the generated C++, which then did not compile.
+      if (!std::isfinite(x.to_double()))
+        throw input_error(m_.file, key, "the number " + number_text(x) + " is out of the range of a double" + where);
     } else if (GiNaC::is_a<GiNaC::constant>(e)) {
       if (!e.is_equal(GiNaC::Pi))
-        throw input_error(m_.file, key, "the only constant allowed is pi");
+        throw input_error(m_.file, key, std::string("the only constant allowed is pi") + where);
     } else if (!GiNaC::is_a<GiNaC::symbol>(e) && !GiNaC::is_a<GiNaC::add>(e) &&
                !GiNaC::is_a<GiNaC::mul>(e) && !GiNaC::is_a<GiNaC::power>(e)) {
-      throw input_error(m_.file, key, "unsupported construct in expression");
+      throw input_error(m_.file, key, std::string("unsupported construct in expression") + where);
     }
-    for (std::size_t i = 0; i < e.nops(); ++i) check(e.op(i), key);
+    for (std::size_t i = 0; i < e.nops(); ++i) check(e.op(i), key, where);
+  }
+
+  static std::string number_text(const GiNaC::numeric& x) {
+    std::ostringstream os;
+    os << x;
+    std::string s = os.str();
+    return s.size() > 40 ? s.substr(0, 20) + "..." : s;
   }
 
   const model& m_;
@@ -82,6 +134,22 @@ ex_vector diff_all(const ex& f, const std::vector<GiNaC::symbol>& by) {
   ex_vector out;
   for (const auto& s : by) out.push_back(f.diff(s));
   return out;
+}
+
+// Differentiation can fail where parsing did not: d/dq 0^q = 0^q*log(0) threw
+// "power::eval(): division by zero" past derive() with no file or key. Runs `f` and
+// turns such GiNaC errors into input_error at `key`.
+template <class F>
+void differentiating(const model& m, const std::string& key, F f) {
+  try {
+    f();
+  } catch (const input_error&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::string why = e.what();
+    why = why.substr(0, why.find('\n'));
+    throw input_error(m.file, key, "cannot differentiate the expression: " + why);
+  }
 }
 
 }  // namespace
@@ -123,8 +191,13 @@ derived_model derive(const model& m) {
     for (const auto& s : d.p) has_p = has_p || d.H.has(s);
     if (!has_p)
       throw input_error(m.file, "hamiltonian", "H does not depend on any momentum, so dq/dt = dH/dp = 0; this is not a Hamiltonian system in q and p");
-    d.grad = diff_all(d.H, z);
-    for (const auto& g : d.grad) d.hess.push_back(diff_all(g, z));
+    differentiating(m, "hamiltonian", [&] {
+      d.grad = diff_all(d.H, z);
+      for (const auto& g : d.grad) d.hess.push_back(diff_all(g, z));
+      for (const auto& row : d.hess)
+        for (const auto& e : row) reader.check_derived(e, "hamiltonian");
+      for (const auto& e : d.grad) reader.check_derived(e, "hamiltonian");
+    });
   } else {
     const std::string why = "coordinates and parameters: M(q) and V(q) do not depend on the momenta";
     for (std::size_t i = 0; i < d.n; ++i) {
@@ -135,29 +208,44 @@ derived_model derive(const model& m) {
       }
       d.M.push_back(row);
     }
+    // The plain difference first: expand() of equal entries such as (q1+q2)^100000 would take forever.
     for (std::size_t i = 0; i < d.n; ++i)
       for (std::size_t j = 0; j < i; ++j)
-        if (!(d.M[i][j] - d.M[j][i]).expand().is_zero())
+        if (!(d.M[i][j] - d.M[j][i]).is_zero() && !(d.M[i][j] - d.M[j][i]).expand().is_zero())
           throw input_error(m.file, "[natural] mass_matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]",
                             "the mass matrix must be symmetric, but this entry differs from [" +
                                 std::to_string(j) + "][" + std::to_string(i) + "]");
     d.V = reader.parse(m.potential, "[natural] potential", q_and_pars, why);
-    for (std::size_t i = 0; i < d.n; ++i) {
-      ex_matrix dMi(d.n, ex_vector(d.n));
-      for (std::size_t r = 0; r < d.n; ++r)
-        for (std::size_t c = 0; c < d.n; ++c) dMi[r][c] = d.M[r][c].diff(d.q[i]);
-      d.dM.push_back(dMi);
-    }
-    d.d2M.assign(d.n, std::vector<ex_matrix>(d.n));
-    for (std::size_t i = 0; i < d.n; ++i)
-      for (std::size_t j = 0; j < d.n; ++j) {
-        ex_matrix m2(d.n, ex_vector(d.n));
+    differentiating(m, "[natural] mass_matrix", [&] {
+      for (std::size_t i = 0; i < d.n; ++i) {
+        ex_matrix dMi(d.n, ex_vector(d.n));
         for (std::size_t r = 0; r < d.n; ++r)
-          for (std::size_t c = 0; c < d.n; ++c) m2[r][c] = d.dM[i][r][c].diff(d.q[j]);
-        d.d2M[i][j] = m2;
+          for (std::size_t c = 0; c < d.n; ++c) dMi[r][c] = d.M[r][c].diff(d.q[i]);
+        d.dM.push_back(dMi);
       }
-    d.dV = diff_all(d.V, d.q);
-    for (const auto& g : d.dV) d.d2V.push_back(diff_all(g, d.q));
+      d.d2M.assign(d.n, std::vector<ex_matrix>(d.n));
+      for (std::size_t i = 0; i < d.n; ++i)
+        for (std::size_t j = 0; j < d.n; ++j) {
+          ex_matrix m2(d.n, ex_vector(d.n));
+          for (std::size_t r = 0; r < d.n; ++r)
+            for (std::size_t c = 0; c < d.n; ++c) m2[r][c] = d.dM[i][r][c].diff(d.q[j]);
+          d.d2M[i][j] = m2;
+        }
+      for (const auto& dMi : d.dM)
+        for (const auto& row : dMi)
+          for (const auto& e : row) reader.check_derived(e, "[natural] mass_matrix");
+      for (const auto& d2Mi : d.d2M)
+        for (const auto& m2 : d2Mi)
+          for (const auto& row : m2)
+            for (const auto& e : row) reader.check_derived(e, "[natural] mass_matrix");
+    });
+    differentiating(m, "[natural] potential", [&] {
+      d.dV = diff_all(d.V, d.q);
+      for (const auto& g : d.dV) d.d2V.push_back(diff_all(g, d.q));
+      for (const auto& row : d.d2V)
+        for (const auto& e : row) reader.check_derived(e, "[natural] potential");
+      for (const auto& e : d.dV) reader.check_derived(e, "[natural] potential");
+    });
   }
 
   for (std::size_t i = 0; i < m.invariants.size(); ++i)

@@ -82,6 +82,7 @@ struct natural_structure {
   std::vector<std::vector<bool>> d2M_nonzero;    // per pair
   std::vector<std::vector<bool>> qq_nonzero;     // H_qq pattern
   bool any_dM = false;
+  bool diagonal_M = true;                        // all off-diagonal entries of M(q) are zero
 };
 
 natural_structure structure_of(const derived_model& m) {
@@ -92,6 +93,9 @@ natural_structure structure_of(const derived_model& m) {
     s.dM_nonzero[i] = !all_zero(m.dM[i]);
     s.any_dM = s.any_dM || s.dM_nonzero[i];
   }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (i != j && !m.M[i][j].is_zero()) s.diagonal_M = false;
   s.d2M_nonzero.assign(n, std::vector<bool>(n));
   s.qq_nonzero.assign(n, std::vector<bool>(n));
   for (std::size_t i = 0; i < n; ++i)
@@ -110,7 +114,11 @@ std::vector<hessian_entry> natural_pattern(const derived_model& m, const natural
     for (int b = 0; b < 2 * n; ++b) {
       const bool aq = a < n, bq = b < n;
       if (aq && bq && !s.qq_nonzero[a][b]) continue;
-      if (aq != bq && !s.any_dM) continue;
+      // H_pp = M^-1 is diagonal when M is.
+      if (!aq && !bq && a != b && s.diagonal_M) continue;
+      // H_{q_i p_j} = -(M^-1 dM/dq_i v)_j vanishes structurally when dM/dq_i = 0.
+      if (aq && !bq && !s.dM_nonzero[a]) continue;
+      if (!aq && bq && !s.dM_nonzero[b]) continue;
       out.push_back({a, b});
     }
   return out;
@@ -739,7 +747,7 @@ class header_writer {
     const bool small_step = dmax <= guard_fraction * (1.0 + zmax);
     if (dd > 0.0 && small_step) {
       for (int l = 0; l < 8; ++l) {
-        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1];
+        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
         for (int i = 0; i < n_state; ++i) zl[i] = z1[i] + guard_nodes[l] * d[i];
         const int fl = Kg ? gradient_hessian(P, zl, gl, hl) : gradient(P, zl, gl);
         if (fl) return fl;

@@ -1,6 +1,8 @@
 #include "model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -75,6 +77,12 @@ class reader {
     return s;
   }
 
+  // A string that is not an expression (name, title): empty is not "an empty expression".
+  std::string text_at(const toml::value& v, const std::string& key) const {
+    if (!v.is_string()) fail(key, std::string("expected a string, got ") + type_name(v));
+    return v.as_string().str;
+  }
+
   double number_at(const toml::value& v, const std::string& key) const {
     double x;
     if (v.is_integer()) x = static_cast<double>(v.as_integer());
@@ -108,11 +116,11 @@ class reader {
 
     const toml::value* name = find(root, "name");
     if (!name) fail("name", "missing (the model's name, [a-z][a-z0-9_]*)");
-    m.name = string_at(*name, "name");
+    m.name = text_at(*name, "name");  // bad_input/bad_model_name_empty: was "empty expression"
     static const std::regex name_re("[a-z][a-z0-9_]*");
     if (!std::regex_match(m.name, name_re))
       fail("name", "'" + m.name + "' must match [a-z][a-z0-9_]*");
-    if (const auto* t = find(root, "title")) m.title = string_at(*t, "title");
+    if (const auto* t = find(root, "title")) m.title = text_at(*t, "title");  // free text: may be empty
 
     std::set<std::string> taken;
     auto claim = [&](const std::string& s, const std::string& key) {
@@ -213,11 +221,24 @@ class reader {
       only_keys(*sc, "[scene]", {"k", "quadrature", "h", "T"});
       if (const auto* k = find(*sc, "k")) {
         if (!k->is_integer()) fail("[scene] k", std::string("expected an integer, got ") + type_name(*k));
-        m.defaults.k = static_cast<int>(std::max<std::int64_t>(std::min<std::int64_t>(k->as_integer(), 1 << 20), -(1 << 20)));
+        // k < 1 was reported by the caller as a bad default quadrature ('gauss:0'), and toml11
+        // saturates an integer beyond 64 bits to INT64_MAX silently (bad_input/scene_k_*).
+        const std::int64_t kv = k->as_integer();
+        if (kv < 1) fail("[scene] k", "the polynomial degree must be >= 1 (got " + std::to_string(kv) + ")");
+        if (kv > (1 << 20)) fail("[scene] k", "the polynomial degree is far too large (got " + std::to_string(kv) + ")");
+        m.defaults.k = static_cast<int>(kv);
       }
       if (const auto* qd = find(*sc, "quadrature")) m.defaults.quadrature = string_at(*qd, "[scene] quadrature");
-      if (const auto* h = find(*sc, "h")) m.defaults.h = number_at(*h, "[scene] h");
-      if (const auto* T = find(*sc, "T")) m.defaults.T = number_at(*T, "[scene] T");
+      // Checked here too, so that `tfem gen` rejects them and `tfem run` names the file and
+      // key instead of --h/--T (bad_input/scene_h_*, scene_T_negative).
+      if (const auto* h = find(*sc, "h")) {
+        m.defaults.h = number_at(*h, "[scene] h");
+        if (!(*m.defaults.h > 0)) fail("[scene] h", "the time step must be a positive finite number");
+      }
+      if (const auto* T = find(*sc, "T")) {
+        m.defaults.T = number_at(*T, "[scene] T");
+        if (!(*m.defaults.T >= 0)) fail("[scene] T", "the end time must be a finite number >= 0");
+      }
     }
     return m;
   }
@@ -237,9 +258,43 @@ std::string first_line(const std::string& s) {
   return out;
 }
 
+// toml11 parses arrays and inline tables recursively: 10^4 nested '[' overflow the stack
+// (bad_input/deep_nesting_toml_array). A model needs depth 2 (mass_matrix); reject
+// anything deeper than max_toml_nesting before toml11 sees it. Strings and comments are
+// skipped so that brackets inside them do not count.
+constexpr int max_toml_nesting = 64;
+
+void check_toml_nesting(const std::string& s, const std::string& file) {
+  int depth = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == '#') {
+      while (i + 1 < s.size() && s[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const std::string close(s.compare(i, 3, std::string(3, c)) == 0 ? 3 : 1, c);
+      std::size_t j = i + close.size();
+      while (j < s.size() && s.compare(j, close.size(), close) != 0) {
+        if (close.size() == 1 && s[j] == '\n') break;  // unterminated: toml11 reports it
+        if (c == '"' && s[j] == '\\') ++j;            // an escape in a basic string
+        ++j;
+      }
+      i = std::min(j + close.size(), s.size()) - 1;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_toml_nesting) {
+        const auto line = std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(i), '\n') + 1;
+        throw input_error(file, "", "TOML syntax error: arrays or tables nested more than " +
+                                        std::to_string(max_toml_nesting) + " deep (line " + std::to_string(line) + ")");
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 model read_model_string(const std::string& text, const std::string& file) {
+  check_toml_nesting(text, file);
   toml::value root;
   try {
     std::istringstream in(text);
@@ -252,6 +307,9 @@ model read_model_string(const std::string& text, const std::string& file) {
 }
 
 model read_model_file(const std::string& path) {
+  // A directory opens as an empty stream and was reported as "name: missing".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw input_error(path, "", "is a directory, not a model file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw input_error(path, "", "cannot open the file for reading");
   std::ostringstream ss;

@@ -17,12 +17,15 @@ struct newton_options {
   // impossible); relative 1e-10 is far below any discretisation error.
   double increment_tol = 1e-10;
   // Residual criterion, checked at the updated point once the increment is small:
-  //   ||R||_inf <= residual_tol * ||d||_inf + 64 eps ||z_1||_inf.
-  // R = A d - h (...) has the scale of d, so the first term asks for d to be accurate to
-  // residual_tol relative to itself; this catches a small increment that comes from
-  // stagnation instead of convergence. The second term is the level at which R is pure
-  // round-off: z(xi_l) = z_1 + sum M_J d_J is rounded at eps ||z_1||, and that error
-  // reaches R multiplied by h * Lipschitz(J grad H), which Newton needs to be O(1) anyway.
+  //   ||R||_inf <= residual_tol * ||K||_inf ||x||_inf + 64 eps ||K||_inf (||x||_inf + ||z_1||_inf).
+  // Near the solution R ~ K x (K the last tangent), so the first term asks for x to be
+  // accurate to residual_tol relative to itself; this catches a small increment that comes
+  // from stagnation instead of convergence. The second term is the level at which R is pure
+  // round-off: x and the stage values z_1 + sum M_J x_J are rounded at eps (|x| + |z_1|), and
+  // those errors reach R through K. With K ~ 1 (full form, moderate h) this is 64 eps |z_1|;
+  // for the eliminated form, whose residual has the scale of a momentum (K ~ M/h + h V''),
+  // and for stiff forces (h omega >> 1), it grows with K as the rounding of R does. (A floor
+  // without K rejected converged steps of the FPU chain with omega = 1000, see tfem stress.)
   double residual_tol = 1e-10;
 };
 
@@ -61,7 +64,7 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
   Eigen::PartialPivLU<matrix> lu;
   step_report report;
   const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
-  const double residual_floor = 64.0 * DBL_EPSILON * state_norm;
+  double tangent_norm = 1.0;  // ||K||_inf of the last tangent
 
   auto fail = [&](newton_status s) { report.status = s; return report; };
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
@@ -70,6 +73,7 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
     report.residual_norm = R.template lpNorm<Eigen::Infinity>();
     if (!R.allFinite() || !K.allFinite()) return fail(newton_status::non_finite);
 
+    tangent_norm = K.cwiseAbs().rowwise().sum().maxCoeff();
     lu.compute(K);
     const auto pivots = lu.matrixLU().diagonal();
     for (int i = 0; i < N; ++i)
@@ -83,8 +87,9 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
       if (residual(x, R) != 0) return fail(newton_status::singular_mass_matrix);
       report.residual_norm = R.template lpNorm<Eigen::Infinity>();
       if (!R.allFinite()) return fail(newton_status::non_finite);
+      const double xn = x.template lpNorm<Eigen::Infinity>();
       const double residual_limit =
-          options.residual_tol * x.template lpNorm<Eigen::Infinity>() + residual_floor;
+          tangent_norm * (options.residual_tol * xn + 64.0 * DBL_EPSILON * (xn + state_norm));
       if (report.residual_norm <= residual_limit) return report;  // converged
     }
   }

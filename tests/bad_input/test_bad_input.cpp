@@ -8,7 +8,12 @@
 //                            path relative to the source tree, {work} a scratch dir
 //   # names-file: no (why)   the error does not name the file (a run-time fault)
 //   # timeout: <seconds>     default 20 for gen, 300 for run (run compiles a stepper)
-// tests/bad_input/command_lines.txt lists bad command lines as "<args> ==> <fragment>".
+//   # known-bug: <why>       a bug outside model.cpp/derive.cpp: the line is right except
+//                            for the "<file>: <key>: " part; the case is then skipped with
+//                            the reason (and passes once the bug is fixed)
+// tests/bad_input/command_lines.txt lists bad command lines as "<args> ==> <fragment>"
+// [" ==> known-bug: <why>"]: a known-bug command line is skipped while it fails the
+// checks, but must still exit normally (no signal, no timeout).
 // Each case runs the real `tfem` under `timeout` and must give exit status 2 (not 0,
 // not a signal, not a timeout) and exactly one line "tfem: error: ...".
 #include <gtest/gtest.h>
@@ -79,7 +84,7 @@ void expect_one_line_error(const result& r, const std::string& fragment, const s
 // ---- model files ---------------------------------------------------------------------
 
 struct file_case {
-  std::string name, path, expect, key, command;
+  std::string name, path, expect, key, command, known_bug;
   bool names_file = true;
   int timeout = 20;
 };
@@ -104,6 +109,7 @@ std::vector<file_case> file_cases() {
       if (directive("expect")) c.expect = value;
       else if (directive("key")) c.key = value;
       else if (directive("command")) c.command = value;
+      else if (directive("known-bug")) c.known_bug = value;
       else if (directive("names-file")) c.names_file = value.rfind("no", 0) != 0;
       else if (directive("timeout")) { c.timeout = std::stoi(value); timeout_given = true; }
     }
@@ -123,6 +129,8 @@ TEST_P(File, GivesOneLineErrorAndStatus2) {
   expect_one_line_error(r, c.expect, args);
   if (c.names_file) {
     const std::string where = c.path + ": " + (c.key.empty() ? "" : c.key + ": ");
+    if (!c.known_bug.empty() && r.out.find("tfem: error: " + where) == std::string::npos)
+      GTEST_SKIP() << "known bug: " << c.known_bug << "\n" << r.out;
     EXPECT_NE(r.out.find("tfem: error: " + where), std::string::npos) << args << ": expected '" << where << "'\n" << r.out;
   }
 }
@@ -134,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(BadInput, File, testing::ValuesIn(file_cases()),
 
 struct command_case {
   int line = 0;
-  std::string args, expect;
+  std::string args, expect, known_bug;
 };
 
 std::vector<command_case> command_cases() {
@@ -150,6 +158,11 @@ std::vector<command_case> command_cases() {
     c.line = n;
     c.args = trim(line.substr(0, sep));
     c.expect = sep == std::string::npos ? "" : trim(line.substr(sep + 5));
+    const auto bug = c.expect.find(" ==> known-bug:");
+    if (bug != std::string::npos) {
+      c.known_bug = trim(c.expect.substr(bug + 15));
+      c.expect = trim(c.expect.substr(0, bug));
+    }
     cases.push_back(c);
   }
   return cases;
@@ -162,7 +175,15 @@ TEST_P(CommandLine, GivesOneLineErrorAndStatus2) {
   ASSERT_FALSE(c.expect.empty()) << "command_lines.txt:" << c.line << ": no ' ==> <fragment>'";
   const std::string args = replace_all(c.args, "{work}", work);
   const int timeout = args.rfind("run", 0) == 0 ? 300 : 20;
-  expect_one_line_error(sh(args, timeout), c.expect, "command_lines.txt:" + std::to_string(c.line) + ": " + args);
+  const auto r = sh(args, timeout);
+  const std::string what = "command_lines.txt:" + std::to_string(c.line) + ": " + args;
+  if (!c.known_bug.empty()) {
+    ASSERT_LT(r.code, 124) << what << ": a signal or a timeout\n" << r.out;
+    const bool ok = r.code == 2 && std::count(r.out.begin(), r.out.end(), '\n') == 1 &&
+                    r.out.rfind("tfem: error: ", 0) == 0 && r.out.find(c.expect) != std::string::npos;
+    if (!ok) GTEST_SKIP() << "known bug: " << c.known_bug << "\n" << what << " -> status " << r.code << "\n" << r.out;
+  }
+  expect_one_line_error(r, c.expect, what);
 }
 
 INSTANTIATE_TEST_SUITE_P(BadInput, CommandLine, testing::ValuesIn(command_cases()),

@@ -72,7 +72,7 @@ energy_run run_energy(const std::vector<double>& steps) {
     }
     t += h;
     ++r.steps;
-    double g[S::n_state], gsum = 0;
+    double g[S::n_state] = {}, gsum = 0;
     S::gradient(P, z.data(), g);
     for (double x : g) gsum += std::fabs(x);
     r.max_dH = std::fmax(r.max_dH, std::fabs(S::hamiltonian(P, z.data()) - r.H0));
