@@ -40,10 +40,10 @@ bool plot_problem(const std::string& problem, const std::vector<record>& records
   }
   gp << "set terminal pngcairo size 1200,800 font ',11'\n"
      << "set output '" << problem << ".png'\n"
-     << "set title 'work-precision: " << problem << " (final-state error, max norm, vs quad-precision reference)'\n"
+     << "set title 'work-precision: " << problem << " (final-state error, max norm, vs quad-precision reference)' noenhanced\n"
      << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n"
      << "set xlabel 'CPU time per run [s]'\nset ylabel 'final error'\n"
-     << "set grid\nset key outside right top noenhanced\nset termoption noenhanced\n";
+     << "set grid\nset key outside right top noenhanced\n";
   gp << "plot ";
   // tfem: solid lines, filled points, warm-to-cold colours by k; peers: dashed, open
   // points, their own colours. gnuplot's default palette has only 8 colours.

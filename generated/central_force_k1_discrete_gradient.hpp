@@ -9,8 +9,6 @@
 #include <array>
 #include <cmath>
 
-#include <Eigen/Dense>
-
 namespace tfem_generated::central_force_k1_discrete_gradient {
 
 struct scheme {
@@ -51,20 +49,18 @@ struct scheme {
   // the round-off guards of (26) and (47).
   template <class T = double>
   static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {
-    using mat = Eigen::Matrix<T, ndof, ndof>;
-    using vec = Eigen::Matrix<T, ndof, 1>;
     const T r = z[0];
-    mat Mq;
-    Mq(0, 0) = P.m;
-    Mq(0, 1) = 0.0;
-    Mq(1, 0) = 0.0;
-    Mq(1, 1) = P.m * (r * r);
-    const T V = -((P.m * P.mu) / r);
-    const Eigen::LLT<mat> llt(Mq);
-    const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return T(NAN);
-    const vec v = llt.solve(p);
-    return 0.5 * p.dot(v) + V;
+    const T m00_ = P.m;
+    const T m01_ = 0.0;
+    const T m11_ = P.m * (r * r);
+    const T V_ = -((P.m * P.mu) / r);
+    const T det_ = m00_ * m11_ - m01_ * m01_;
+    if (!(m00_ > 0 && det_ > 0)) return T(NAN);
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    return 0.5 * (z[2] * v0_ + z[3] * v1_) + V_;
   }
 
   // Structurally nonzero entries (row, column) of the Hessian of H in z = (q, p);
@@ -78,77 +74,67 @@ struct scheme {
     return -1;
   }
 
-  // grad H at z; returns 1 if M(q) is not positive definite.
+  // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.
+  // Returns 1 if M(q) is not positive definite.
   static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    using mat = Eigen::Matrix<double, ndof, ndof>;
-    using vec = Eigen::Matrix<double, ndof, 1>;
     const double r = z[0];
-    mat Mq;
-    mat dM0;
     const double t_0 = r * r;
-    Mq(0, 0) = P.m;
-    Mq(0, 1) = 0.0;
-    Mq(1, 0) = 0.0;
-    Mq(1, 1) = P.m * t_0;
-    g[0] = (P.m * P.mu) / t_0;
-    g[1] = 0.0;
-    dM0(0, 0) = 0.0;
-    dM0(0, 1) = 0.0;
-    dM0(1, 0) = 0.0;
-    dM0(1, 1) = 2.0 * (P.m * r);
-    const Eigen::LLT<mat> llt(Mq);
-    const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return 1;
-    const vec v = llt.solve(p);
-    for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];
-    const vec dMv0 = dM0 * v;
-    g[0] -= 0.5 * v.dot(dMv0);
+    const double m00_ = P.m;
+    const double m01_ = 0.0;
+    const double m11_ = P.m * t_0;
+    const double dV0_ = (P.m * P.mu) / t_0;
+    const double dV1_ = 0.0;
+    const double dM0_11_ = 2.0 * (P.m * r);
+    const double det_ = m00_ * m11_ - m01_ * m01_;
+    if (!(m00_ > 0 && det_ > 0)) return 1;
+    const double r_ = 1 / det_;
+    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const double v0_ = i00_ * z[2] + i01_ * z[3];
+    const double v1_ = i01_ * z[2] + i11_ * z[3];
+    const double dMv0_0_ = 0.0;
+    const double dMv0_1_ = dM0_11_ * v1_;
+    g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
+    g[1] = dV1_;
+    g[2] = v0_;
+    g[3] = v1_;
     return 0;
   }
 
-  // grad H and the Hessian entries of hessian_pattern; returns 1 if M(q) is not positive definite.
+  // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),
+  // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.
+  // Returns 1 if M(q) is not positive definite.
   static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {
-    using mat = Eigen::Matrix<double, ndof, ndof>;
-    using vec = Eigen::Matrix<double, ndof, 1>;
     const double r = z[0];
-    mat Mq;
-    mat dM0;
-    mat Hqq = mat::Zero();
-    mat d2M00;
     const double t_0 = r * r;
-    Mq(0, 0) = P.m;
-    Mq(0, 1) = 0.0;
-    Mq(1, 0) = 0.0;
-    Mq(1, 1) = P.m * t_0;
-    g[0] = (P.m * P.mu) / t_0;
-    g[1] = 0.0;
-    dM0(0, 0) = 0.0;
-    dM0(0, 1) = 0.0;
-    dM0(1, 0) = 0.0;
-    dM0(1, 1) = 2.0 * (P.m * r);
-    Hqq(0, 0) = -(2.0 * ((P.m * P.mu) / (t_0 * r)));
-    d2M00(0, 0) = 0.0;
-    d2M00(0, 1) = 0.0;
-    d2M00(1, 0) = 0.0;
-    d2M00(1, 1) = 2.0 * P.m;
-    const Eigen::LLT<mat> llt(Mq);
-    const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return 1;
-    const vec v = llt.solve(p);
-    for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];
-    const vec dMv0 = dM0 * v;
-    g[0] -= 0.5 * v.dot(dMv0);
-    const mat Minv = llt.solve(mat::Identity());
-    const vec w0 = llt.solve(dMv0);
-    Hqq(0, 0) -= 0.5 * v.dot(d2M00 * v);
-    Hqq(0, 0) += dMv0.dot(w0);
-    hs[0] = Hqq(0, 0);
-    hs[1] = -w0[0];
-    hs[2] = -w0[1];
-    hs[3] = -w0[0];
-    hs[4] = Minv(0, 0);
-    hs[5] = -w0[1];
-    hs[6] = Minv(1, 1);
+    const double m00_ = P.m;
+    const double m01_ = 0.0;
+    const double m11_ = P.m * t_0;
+    const double dV0_ = (P.m * P.mu) / t_0;
+    const double dV1_ = 0.0;
+    const double dM0_11_ = 2.0 * (P.m * r);
+    const double d2V00_ = -(2.0 * ((P.m * P.mu) / (t_0 * r)));
+    const double d2M00_11_ = 2.0 * P.m;
+    const double det_ = m00_ * m11_ - m01_ * m01_;
+    if (!(m00_ > 0 && det_ > 0)) return 1;
+    const double r_ = 1 / det_;
+    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const double v0_ = i00_ * z[2] + i01_ * z[3];
+    const double v1_ = i01_ * z[2] + i11_ * z[3];
+    const double dMv0_0_ = 0.0;
+    const double dMv0_1_ = dM0_11_ * v1_;
+    g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
+    g[1] = dV1_;
+    g[2] = v0_;
+    g[3] = v1_;
+    const double w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
+    const double w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
+    hs[0] = d2V00_ - 0.5 * (v1_ * d2M00_11_ * v1_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
+    hs[1] = -w0_0_;
+    hs[2] = -w0_1_;
+    hs[3] = -w0_0_;
+    hs[4] = i00_;
+    hs[5] = -w0_1_;
+    hs[6] = i11_;
     return 0;
   }
 

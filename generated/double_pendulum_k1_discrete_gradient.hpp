@@ -9,8 +9,6 @@
 #include <array>
 #include <cmath>
 
-#include <Eigen/Dense>
-
 namespace tfem_generated::double_pendulum_k1_discrete_gradient {
 
 struct scheme {
@@ -53,24 +51,21 @@ struct scheme {
   // the round-off guards of (26) and (47).
   template <class T = double>
   static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {
-    using mat = Eigen::Matrix<T, ndof, ndof>;
-    using vec = Eigen::Matrix<T, ndof, 1>;
     const T q1 = z[0];
     const T q2 = z[1];
-    mat Mq;
     const T t_0 = P.l * P.l;
     const T t_1 = P.M * t_0;
-    const T t_2 = P.M * t_0 * std::cos(q1 - q2);
-    Mq(0, 0) = 2.0 * t_1;
-    Mq(0, 1) = t_2;
-    Mq(1, 0) = t_2;
-    Mq(1, 1) = t_1;
-    const T V = -(P.M * P.g * P.l * (2.0 * std::cos(q1) + std::cos(q2)));
-    const Eigen::LLT<mat> llt(Mq);
-    const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return T(NAN);
-    const vec v = llt.solve(p);
-    return 0.5 * p.dot(v) + V;
+    const T m00_ = 2.0 * t_1;
+    const T m01_ = P.M * t_0 * std::cos(q1 - q2);
+    const T m11_ = t_1;
+    const T V_ = -(P.M * P.g * P.l * (2.0 * std::cos(q1) + std::cos(q2)));
+    const T det_ = m00_ * m11_ - m01_ * m01_;
+    if (!(m00_ > 0 && det_ > 0)) return T(NAN);
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    return 0.5 * (z[2] * v0_ + z[3] * v1_) + V_;
   }
 
   // Structurally nonzero entries (row, column) of the Hessian of H in z = (q, p);
@@ -84,138 +79,100 @@ struct scheme {
     return -1;
   }
 
-  // grad H at z; returns 1 if M(q) is not positive definite.
+  // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.
+  // Returns 1 if M(q) is not positive definite.
   static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    using mat = Eigen::Matrix<double, ndof, ndof>;
-    using vec = Eigen::Matrix<double, ndof, 1>;
     const double q1 = z[0];
     const double q2 = z[1];
-    mat Mq;
-    mat dM0;
-    mat dM1;
     const double t_0 = P.l * P.l;
     const double t_1 = P.M * t_0;
     const double t_2 = q1 - q2;
-    const double t_3 = P.M * t_0 * std::cos(t_2);
-    const double t_4 = P.M * t_0 * std::sin(t_2);
-    const double t_5 = -t_4;
-    Mq(0, 0) = 2.0 * t_1;
-    Mq(0, 1) = t_3;
-    Mq(1, 0) = t_3;
-    Mq(1, 1) = t_1;
-    g[0] = 2.0 * (P.M * P.g * P.l * std::sin(q1));
-    g[1] = P.M * P.g * P.l * std::sin(q2);
-    dM0(0, 0) = 0.0;
-    dM0(0, 1) = t_5;
-    dM0(1, 0) = t_5;
-    dM0(1, 1) = 0.0;
-    dM1(0, 0) = 0.0;
-    dM1(0, 1) = t_4;
-    dM1(1, 0) = t_4;
-    dM1(1, 1) = 0.0;
-    const Eigen::LLT<mat> llt(Mq);
-    const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return 1;
-    const vec v = llt.solve(p);
-    for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];
-    const vec dMv0 = dM0 * v;
-    g[0] -= 0.5 * v.dot(dMv0);
-    const vec dMv1 = dM1 * v;
-    g[1] -= 0.5 * v.dot(dMv1);
+    const double t_3 = P.M * t_0 * std::sin(t_2);
+    const double m00_ = 2.0 * t_1;
+    const double m01_ = P.M * t_0 * std::cos(t_2);
+    const double m11_ = t_1;
+    const double dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
+    const double dV1_ = P.M * P.g * P.l * std::sin(q2);
+    const double dM0_01_ = -t_3;
+    const double dM1_01_ = t_3;
+    const double det_ = m00_ * m11_ - m01_ * m01_;
+    if (!(m00_ > 0 && det_ > 0)) return 1;
+    const double r_ = 1 / det_;
+    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const double v0_ = i00_ * z[2] + i01_ * z[3];
+    const double v1_ = i01_ * z[2] + i11_ * z[3];
+    const double dMv0_0_ = dM0_01_ * v1_;
+    const double dMv0_1_ = dM0_01_ * v0_;
+    const double dMv1_0_ = dM1_01_ * v1_;
+    const double dMv1_1_ = dM1_01_ * v0_;
+    g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
+    g[1] = dV1_ - 0.5 * (v0_ * dMv1_0_ + v1_ * dMv1_1_);
+    g[2] = v0_;
+    g[3] = v1_;
     return 0;
   }
 
-  // grad H and the Hessian entries of hessian_pattern; returns 1 if M(q) is not positive definite.
+  // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),
+  // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.
+  // Returns 1 if M(q) is not positive definite.
   static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {
-    using mat = Eigen::Matrix<double, ndof, ndof>;
-    using vec = Eigen::Matrix<double, ndof, 1>;
     const double q1 = z[0];
     const double q2 = z[1];
-    mat Mq;
-    mat dM0;
-    mat dM1;
-    mat Hqq = mat::Zero();
-    mat d2M00;
-    mat d2M01;
-    mat d2M10;
-    mat d2M11;
     const double t_0 = P.l * P.l;
     const double t_1 = P.M * t_0;
     const double t_2 = q1 - q2;
     const double t_3 = P.M * t_0 * std::cos(t_2);
     const double t_4 = P.M * t_0 * std::sin(t_2);
-    const double t_5 = -t_4;
-    const double t_6 = -t_3;
-    Mq(0, 0) = 2.0 * t_1;
-    Mq(0, 1) = t_3;
-    Mq(1, 0) = t_3;
-    Mq(1, 1) = t_1;
-    g[0] = 2.0 * (P.M * P.g * P.l * std::sin(q1));
-    g[1] = P.M * P.g * P.l * std::sin(q2);
-    dM0(0, 0) = 0.0;
-    dM0(0, 1) = t_5;
-    dM0(1, 0) = t_5;
-    dM0(1, 1) = 0.0;
-    dM1(0, 0) = 0.0;
-    dM1(0, 1) = t_4;
-    dM1(1, 0) = t_4;
-    dM1(1, 1) = 0.0;
-    Hqq(0, 0) = 2.0 * (P.M * P.g * P.l * std::cos(q1));
-    d2M00(0, 0) = 0.0;
-    d2M00(0, 1) = t_6;
-    d2M00(1, 0) = t_6;
-    d2M00(1, 1) = 0.0;
-    Hqq(0, 1) = 0.0;
-    d2M01(0, 0) = 0.0;
-    d2M01(0, 1) = t_3;
-    d2M01(1, 0) = t_3;
-    d2M01(1, 1) = 0.0;
-    Hqq(1, 0) = 0.0;
-    d2M10(0, 0) = 0.0;
-    d2M10(0, 1) = t_3;
-    d2M10(1, 0) = t_3;
-    d2M10(1, 1) = 0.0;
-    Hqq(1, 1) = P.M * P.g * P.l * std::cos(q2);
-    d2M11(0, 0) = 0.0;
-    d2M11(0, 1) = t_6;
-    d2M11(1, 0) = t_6;
-    d2M11(1, 1) = 0.0;
-    const Eigen::LLT<mat> llt(Mq);
-    const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return 1;
-    const vec v = llt.solve(p);
-    for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];
-    const vec dMv0 = dM0 * v;
-    g[0] -= 0.5 * v.dot(dMv0);
-    const vec dMv1 = dM1 * v;
-    g[1] -= 0.5 * v.dot(dMv1);
-    const mat Minv = llt.solve(mat::Identity());
-    const vec w0 = llt.solve(dMv0);
-    const vec w1 = llt.solve(dMv1);
-    Hqq(0, 0) -= 0.5 * v.dot(d2M00 * v);
-    Hqq(0, 0) += dMv0.dot(w0);
-    Hqq(0, 1) -= 0.5 * v.dot(d2M01 * v);
-    Hqq(0, 1) += dMv0.dot(w1);
-    Hqq(1, 0) -= 0.5 * v.dot(d2M10 * v);
-    Hqq(1, 0) += dMv1.dot(w0);
-    Hqq(1, 1) -= 0.5 * v.dot(d2M11 * v);
-    Hqq(1, 1) += dMv1.dot(w1);
-    hs[0] = Hqq(0, 0);
-    hs[1] = Hqq(0, 1);
-    hs[2] = -w0[0];
-    hs[3] = -w0[1];
-    hs[4] = Hqq(1, 0);
-    hs[5] = Hqq(1, 1);
-    hs[6] = -w1[0];
-    hs[7] = -w1[1];
-    hs[8] = -w0[0];
-    hs[9] = -w1[0];
-    hs[10] = Minv(0, 0);
-    hs[11] = Minv(0, 1);
-    hs[12] = -w0[1];
-    hs[13] = -w1[1];
-    hs[14] = Minv(1, 0);
-    hs[15] = Minv(1, 1);
+    const double t_5 = -t_3;
+    const double m00_ = 2.0 * t_1;
+    const double m01_ = t_3;
+    const double m11_ = t_1;
+    const double dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
+    const double dV1_ = P.M * P.g * P.l * std::sin(q2);
+    const double dM0_01_ = -t_4;
+    const double dM1_01_ = t_4;
+    const double d2V00_ = 2.0 * (P.M * P.g * P.l * std::cos(q1));
+    const double d2M00_01_ = t_5;
+    const double d2V01_ = 0.0;
+    const double d2M01_01_ = t_3;
+    const double d2V10_ = 0.0;
+    const double d2M10_01_ = t_3;
+    const double d2V11_ = P.M * P.g * P.l * std::cos(q2);
+    const double d2M11_01_ = t_5;
+    const double det_ = m00_ * m11_ - m01_ * m01_;
+    if (!(m00_ > 0 && det_ > 0)) return 1;
+    const double r_ = 1 / det_;
+    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const double v0_ = i00_ * z[2] + i01_ * z[3];
+    const double v1_ = i01_ * z[2] + i11_ * z[3];
+    const double dMv0_0_ = dM0_01_ * v1_;
+    const double dMv0_1_ = dM0_01_ * v0_;
+    const double dMv1_0_ = dM1_01_ * v1_;
+    const double dMv1_1_ = dM1_01_ * v0_;
+    g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
+    g[1] = dV1_ - 0.5 * (v0_ * dMv1_0_ + v1_ * dMv1_1_);
+    g[2] = v0_;
+    g[3] = v1_;
+    const double w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
+    const double w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
+    const double w1_0_ = i00_ * dMv1_0_ + i01_ * dMv1_1_;
+    const double w1_1_ = i01_ * dMv1_0_ + i11_ * dMv1_1_;
+    hs[0] = d2V00_ - 0.5 * (v0_ * d2M00_01_ * v1_ + v1_ * d2M00_01_ * v0_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
+    hs[1] = d2V01_ - 0.5 * (v0_ * d2M01_01_ * v1_ + v1_ * d2M01_01_ * v0_) + dMv0_0_ * w1_0_ + dMv0_1_ * w1_1_;
+    hs[2] = -w0_0_;
+    hs[3] = -w0_1_;
+    hs[4] = d2V10_ - 0.5 * (v0_ * d2M10_01_ * v1_ + v1_ * d2M10_01_ * v0_) + dMv1_0_ * w0_0_ + dMv1_1_ * w0_1_;
+    hs[5] = d2V11_ - 0.5 * (v0_ * d2M11_01_ * v1_ + v1_ * d2M11_01_ * v0_) + dMv1_0_ * w1_0_ + dMv1_1_ * w1_1_;
+    hs[6] = -w1_0_;
+    hs[7] = -w1_1_;
+    hs[8] = -w0_0_;
+    hs[9] = -w1_0_;
+    hs[10] = i00_;
+    hs[11] = i01_;
+    hs[12] = -w0_1_;
+    hs[13] = -w1_1_;
+    hs[14] = i01_;
+    hs[15] = i11_;
     return 0;
   }
 

@@ -155,6 +155,8 @@ struct scheme {
   }
 
   // Residual and its exact tangent dR/dd (column-major): A (x) Id - h sum_l W_Il N_Jl Jmat Hess H.
+  // The assembly is unrolled by the generator: one statement per structurally nonzero
+  // Hessian entry and element block, with W_Il N_Jl folded into the literal.
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
     residual_start(d, R);
@@ -162,23 +164,44 @@ struct scheme {
     for (int I = 0; I < k; ++I)
       for (int J = 0; J < k; ++J)
         for (int i = 0; i < n_state; ++i) K[(J * n_state + i) * n_unknowns + I * n_state + i] = A[I][J];
-    for (int l = 0; l < n_quad; ++l) {
-      double zl[n_state], g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
-      stage_value(l, z1, d, zl);
-      if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;
-      residual_add_force(l, h, g, R);
-      for (int e = 0; e < n_hessian; ++e) {
-        // Row a of Hess H lands in row a + n (a < n, sign -) or a - n (a >= n, sign +) of Jmat Hess H.
-        const int a = hessian_pattern[e][0], b = hessian_pattern[e][1];
-        const int row = a < ndof ? a + ndof : a - ndof;
-        const double v = (a < ndof ? h : -h) * hs[e];
-        for (int I = 0; I < k; ++I)
-          for (int J = 0; J < k; ++J)
-            K[(J * n_state + b) * n_unknowns + I * n_state + row] += v * W[I][l] * N[J][l];
-      }
+    double zl[n_state], g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
+    stage_value(0, z1, d, zl);
+    if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;
+    residual_add_force(0, h, g, R);
+    {
+      const double v = h * hs[0];
+      K[1] += 0.2628917115316043 * v;
+      K[9] += -0.048112522432468816 * v;
+      K[3] += 0.07044162180172904 * v;
+      K[11] += -0.012891711531604294 * v;
+    }
+    {
+      const double v = h * hs[1];
+      K[4] += -0.2628917115316043 * v;
+      K[12] += 0.048112522432468816 * v;
+      K[6] += -0.07044162180172904 * v;
+      K[14] += 0.012891711531604294 * v;
+    }
+    stage_value(1, z1, d, zl);
+    if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;
+    residual_add_force(1, h, g, R);
+    {
+      const double v = h * hs[0];
+      K[1] += 0.07044162180172904 * v;
+      K[9] += 0.048112522432468816 * v;
+      K[3] += 0.2628917115316043 * v;
+      K[11] += 0.17955837819827097 * v;
+    }
+    {
+      const double v = h * hs[1];
+      K[4] += -0.07044162180172904 * v;
+      K[12] += -0.048112522432468816 * v;
+      K[6] += -0.2628917115316043 * v;
+      K[14] += -0.17955837819827097 * v;
     }
     return 0;
   }
+
   // Full form: the unknowns are the nodal increments themselves.
   static int nodes_from_unknowns(const parameters&, const double*, const double* x, double, double* dz) {
     for (int i = 0; i < n_unknowns; ++i) dz[i] = x[i];

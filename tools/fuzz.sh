@@ -25,7 +25,9 @@ mkdir -p build-fuzz/corpus build-fuzz/artifacts
 log=build-fuzz/fuzz.log
 # The first corpus directory receives new inputs; the others are read only.
 status=0
-ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+symbolizer="$(command -v llvm-symbolizer || ls /usr/bin/llvm-symbolizer-* 2>/dev/null | head -n 1 || true)"
+ASAN_SYMBOLIZER_PATH="$symbolizer" ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1" \
+LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
   build-fuzz/fuzz/fuzz_model -max_total_time="$seconds" -timeout=25 -rss_limit_mb=4096 -max_len=4096 \
   -dict=fuzz/toml.dict -artifact_prefix=build-fuzz/artifacts/ -print_final_stats=1 \
   build-fuzz/corpus fuzz/corpus tests/bad_input >"$log" 2>&1 || status=$?

@@ -50,6 +50,16 @@ int expression_nesting(const std::string& text) {
   return deepest;
 }
 
+bool has_empty_parentheses(const std::string& text) {
+  char previous = ' ';
+  for (const char c : text) {
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') continue;
+    if (previous == '(' && c == ')') return true;
+    previous = c;
+  }
+  return false;
+}
+
 class expression_reader {
  public:
   expression_reader(const model& m, GiNaC::symtab table) : m_(m), table_(std::move(table)) {}
@@ -60,6 +70,10 @@ class expression_reader {
     GiNaC::symtab t;
     for (const auto& kv : table_)
       if (allowed.count(kv.first) || kv.first == "pi") t.insert(kv);
+    // GiNaC 1.8 builds cos() with no argument and then crashes evaluating it (found by
+    // fuzz/fuzz_model.cpp; bad_input/fuzz_empty_function_call). No expression has "()".
+    if (has_empty_parentheses(text))
+      throw input_error(m_.file, key, "empty parentheses '()': every function takes one argument");
     if (expression_nesting(text) > max_expression_nesting)
       throw input_error(m_.file, key, "expression nested too deeply (parentheses and signs, at most " +
                                           std::to_string(max_expression_nesting) + " levels)");

@@ -132,7 +132,7 @@ class header_writer {
   std::string write() {
     banner();
     out_ << "#pragma once\n#include <array>\n#include <cmath>\n";
-    if (m_.natural()) out_ << "\n#include <Eigen/Dense>\n";
+    if (m_.natural() && n_ > 3) out_ << "\n#include <Eigen/Dense>\n";
     out_ << "\nnamespace " << ns() << " {\n\n";
     out_ << "struct scheme {\n";
     sizes();
@@ -371,10 +371,170 @@ class header_writer {
   void natural_functions(bool with_hessian) {
     const auto st = structure_of(m_);
     const auto pat = natural_pattern(m_, st);
-    natural_function(st, pat, 0);
+    // Up to three degrees of freedom M(q) is inverted numerically in closed form (adjugate
+    // over determinant, straight-line scalars): Eigen's general LLT solve costs several times
+    // more for such sizes (measured with callgrind in tfem bench). Larger systems keep LLT.
+    auto emit = [&](int what) {
+      if (n_ <= 3) natural_function_small(st, pat, what);
+      else natural_function(st, pat, what);
+    };
+    emit(0);
     if (with_hessian) pattern_decl(pat);
-    natural_function(st, pat, 1);
-    if (with_hessian) natural_function(st, pat, 2);
+    emit(1);
+    if (with_hessian) emit(2);
+  }
+
+
+  // The natural form for n <= 3 as straight-line scalar code (see natural_functions).
+  // what: 0 hamiltonian, 1 gradient, 2 gradient_hessian. Internal names end in '_'
+  // (reserved in model files), so they cannot clash with the model's names.
+  void natural_function_small(const natural_structure& st, const std::vector<hessian_entry>& pat, int what) {
+    const int n = n_;
+    const std::string T = what == 0 ? "T" : "double";
+    auto idx = [](int a, int b) { return std::to_string(a) + std::to_string(b); };
+    symbol_namer names(m_);
+    cse_program prog(names.callback());
+    std::vector<ex> exprs;
+    std::vector<std::string> targets;
+    auto add = [&](const ex& e, const std::string& t) {
+      exprs.push_back(e);
+      targets.push_back(t);
+    };
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) add(m_.M[i][j], "m" + idx(i, j) + "_");
+    if (what == 0) add(m_.V, "V_");
+    if (what >= 1) {
+      for (int i = 0; i < n; ++i) add(m_.dV[i], "dV" + std::to_string(i) + "_");
+      for (int i = 0; i < n; ++i)
+        for (int r = 0; r < n; ++r)
+          for (int c = r; c < n; ++c)
+            if (!m_.dM[i][r][c].is_zero()) add(m_.dM[i][r][c], "dM" + std::to_string(i) + "_" + idx(r, c) + "_");
+    }
+    if (what == 2)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          if (!st.qq_nonzero[i][j]) continue;
+          add(m_.d2V[i][j], "d2V" + idx(i, j) + "_");
+          for (int r = 0; r < n; ++r)
+            for (int c = r; c < n; ++c)
+              if (!m_.d2M[i][j][r][c].is_zero())
+                add(m_.d2M[i][j][r][c], "d2M" + idx(i, j) + "_" + idx(r, c) + "_");
+        }
+    std::vector<int> handles;
+    for (const auto& e : exprs) handles.push_back(prog.add_output(e));
+    const std::string temps = prog.temporaries("    ", T);
+    static const char* sig[] = {
+        "template <class T = double>\n  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {",
+        "static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {",
+        "static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {"};
+    static const char* doc[] = {
+        "  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves\n"
+        "  // the round-off guards of (26) and (47).\n",
+        "  // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.\n"
+        "  // Returns 1 if M(q) is not positive definite.\n",
+        "  // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),\n"
+        "  // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.\n"
+        "  // Returns 1 if M(q) is not positive definite.\n"};
+    out_ << doc[what] << "  " << sig[what] << "\n" << names.declarations("    ", "z", T) << temps;
+    for (std::size_t e = 0; e < exprs.size(); ++e)
+      out_ << "    const " << T << " " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
+    auto m = [&](int r, int c) { return "m" + (r <= c ? idx(r, c) : idx(c, r)) + "_"; };
+    // Sylvester's criterion and the adjugate.
+    const std::string fail = what == 0 ? "return T(NAN);" : "return 1;";
+    if (n == 1) {
+      out_ << "    if (!(m00_ > 0)) " << fail << "\n";
+      out_ << "    const " << T << " i00_ = 1 / m00_;\n";
+    } else if (n == 2) {
+      out_ << "    const " << T << " det_ = m00_ * m11_ - m01_ * m01_;\n"
+           << "    if (!(m00_ > 0 && det_ > 0)) " << fail << "\n"
+           << "    const " << T << " r_ = 1 / det_;\n"
+           << "    const " << T << " i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;\n";
+    } else {
+      out_ << "    const " << T << " c00_ = m11_ * m22_ - m12_ * m12_, c01_ = m02_ * m12_ - m01_ * m22_,"
+           << " c02_ = m01_ * m12_ - m02_ * m11_;\n"
+           << "    const " << T << " c11_ = m00_ * m22_ - m02_ * m02_, c12_ = m01_ * m02_ - m00_ * m12_,"
+           << " c22_ = m00_ * m11_ - m01_ * m01_;\n"
+           << "    const " << T << " det_ = m00_ * c00_ + m01_ * c01_ + m02_ * c02_;\n"
+           << "    if (!(m00_ > 0 && c22_ > 0 && det_ > 0)) " << fail << "\n"
+           << "    const " << T << " r_ = 1 / det_;\n"
+           << "    const " << T << " i00_ = c00_ * r_, i01_ = c01_ * r_, i02_ = c02_ * r_, i11_ = c11_ * r_,"
+           << " i12_ = c12_ * r_, i22_ = c22_ * r_;\n";
+    }
+    auto inv = [&](int r, int c) { return "i" + (r <= c ? idx(r, c) : idx(c, r)) + "_"; };
+    for (int i = 0; i < n; ++i) {
+      out_ << "    const " << T << " v" << i << "_ = ";
+      for (int j = 0; j < n; ++j) out_ << (j ? " + " : "") << inv(i, j) << " * z[" << n + j << "]";
+      out_ << ";\n";
+    }
+    if (what == 0) {
+      out_ << "    return 0.5 * (";
+      for (int i = 0; i < n; ++i) out_ << (i ? " + " : "") << "z[" << n + i << "] * v" << i << "_";
+      out_ << ") + V_;\n  }\n\n";
+      return;
+    }
+    auto dM = [&](int i, int r, int c) {
+      const int a = std::min(r, c), b = std::max(r, c);
+      return m_.dM[i][a][b].is_zero() ? std::string() : "dM" + std::to_string(i) + "_" + idx(a, b) + "_";
+    };
+    // dMv_i = dM/dq_i v, over the nonzero entries only.
+    for (int i = 0; i < n; ++i) {
+      if (!st.dM_nonzero[i]) continue;
+      for (int r = 0; r < n; ++r) {
+        std::vector<std::string> terms;
+        for (int c = 0; c < n; ++c)
+          if (!dM(i, r, c).empty()) terms.push_back(dM(i, r, c) + " * v" + std::to_string(c) + "_");
+        out_ << "    const double dMv" << i << "_" << r << "_ = " << (terms.empty() ? "0.0" : join(terms, " + ")) << ";\n";
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      out_ << "    g[" << i << "] = dV" << i << "_";
+      if (st.dM_nonzero[i]) {
+        out_ << " - 0.5 * (";
+        for (int r = 0; r < n; ++r) out_ << (r ? " + " : "") << "v" << r << "_ * dMv" << i << "_" << r << "_";
+        out_ << ")";
+      }
+      out_ << ";\n";
+    }
+    for (int i = 0; i < n; ++i) out_ << "    g[" << n + i << "] = v" << i << "_;\n";
+    if (what == 2) {
+      for (int j = 0; j < n; ++j) {
+        if (!st.dM_nonzero[j]) continue;
+        for (int r = 0; r < n; ++r) {
+          out_ << "    const double w" << j << "_" << r << "_ = ";
+          for (int c = 0; c < n; ++c) out_ << (c ? " + " : "") << inv(r, c) << " * dMv" << j << "_" << c << "_";
+          out_ << ";\n";
+        }
+      }
+      auto d2M = [&](int i, int j, int r, int c) {
+        const int a = std::min(r, c), b = std::max(r, c);
+        return m_.d2M[i][j][a][b].is_zero() ? std::string() : "d2M" + idx(i, j) + "_" + idx(a, b) + "_";
+      };
+      for (std::size_t e = 0; e < pat.size(); ++e) {
+        const int a = pat[e].row, b = pat[e].col;
+        std::string v;
+        if (a < n && b < n) {
+          v = "d2V" + idx(a, b) + "_";
+          std::vector<std::string> quad;
+          for (int r = 0; r < n; ++r)
+            for (int c = 0; c < n; ++c)
+              if (!d2M(a, b, r, c).empty())
+                quad.push_back("v" + std::to_string(r) + "_ * " + d2M(a, b, r, c) + " * v" + std::to_string(c) + "_");
+          if (!quad.empty()) v += " - 0.5 * (" + join(quad, " + ") + ")";
+          if (st.dM_nonzero[a] && st.dM_nonzero[b])
+            for (int r = 0; r < n; ++r)
+              v += " + dMv" + std::to_string(a) + "_" + std::to_string(r) + "_ * w" + std::to_string(b) + "_" +
+                   std::to_string(r) + "_";
+        } else if (a >= n && b >= n) {
+          v = inv(a - n, b - n);
+        } else if (a >= n) {
+          v = "-w" + std::to_string(b) + "_" + std::to_string(a - n) + "_";
+        } else {
+          v = "-w" + std::to_string(a) + "_" + std::to_string(b - n) + "_";
+        }
+        out_ << "    hs[" << e << "] = " << v << ";\n";
+      }
+    }
+    out_ << "    return 0;\n  }\n\n";
   }
 
   // what: 0 hamiltonian, 1 gradient, 2 gradient_hessian
@@ -881,6 +1041,8 @@ class header_writer {
   }
 
   // Residual and its exact tangent dR/dd (column-major): A (x) Id - h sum_l W_Il N_Jl Jmat Hess H.
+  // The assembly is unrolled by the generator: one statement per structurally nonzero
+  // Hessian entry and element block, with W_Il N_Jl folded into the literal.
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
     residual_start(d, R);
@@ -888,24 +1050,38 @@ class header_writer {
     for (int I = 0; I < k; ++I)
       for (int J = 0; J < k; ++J)
         for (int i = 0; i < n_state; ++i) K[(J * n_state + i) * n_unknowns + I * n_state + i] = A[I][J];
-    for (int l = 0; l < n_quad; ++l) {
-      double zl[n_state], g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
-      stage_value(l, z1, d, zl);
-      if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;
-      residual_add_force(l, h, g, R);
-      for (int e = 0; e < n_hessian; ++e) {
-        // Row a of Hess H lands in row a + n (a < n, sign -) or a - n (a >= n, sign +) of Jmat Hess H.
-        const int a = hessian_pattern[e][0], b = hessian_pattern[e][1];
-        const int row = a < ndof ? a + ndof : a - ndof;
-        const double v = (a < ndof ? h : -h) * hs[e];
-        for (int I = 0; I < k; ++I)
-          for (int J = 0; J < k; ++J)
-            K[(J * n_state + b) * n_unknowns + I * n_state + row] += v * W[I][l] * N[J][l];
+    double zl[n_state], g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
+)";
+    // Row a of Hess H lands in row a + n (a < n, sign +h) or a - n (a >= n, sign -h) of K.
+    const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
+    const int ns = 2 * n_, nu = s_.k * ns;
+    for (std::size_t l = 0; l < s_.rule.nodes.size(); ++l) {
+      out_ << "    stage_value(" << l << ", z1, d, zl);\n"
+           << "    if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;\n"
+           << "    residual_add_force(" << l << ", h, g, R);\n";
+      for (std::size_t e = 0; e < pat.size(); ++e) {
+        const int a = pat[e].row, b = pat[e].col;
+        const int row = a < n_ ? a + n_ : a - n_;
+        bool first = true;
+        for (int I = 0; I < s_.k; ++I)
+          for (int J = 0; J < s_.k; ++J) {
+            ex c = (s_.W[I][l] * s_.N[J][l]).expand();
+            if (a >= n_) c = -c;
+            if (c.is_zero()) continue;
+            if (first) {
+              out_ << "    {\n      const double v = h * hs[" << e << "];\n";
+              first = false;
+            }
+            const int idx = (J * ns + b) * nu + I * ns + row;
+            const double cv = to_double(c);
+            if (cv == 1.0) out_ << "      K[" << idx << "] += v;\n";
+            else if (cv == -1.0) out_ << "      K[" << idx << "] -= v;\n";
+            else out_ << "      K[" << idx << "] += " << cxx_literal(GiNaC::numeric(cv)) << " * v;\n";
+          }
+        if (!first) out_ << "    }\n";
       }
     }
-    return 0;
-  }
-)";
+    out_ << "    return 0;\n  }\n\n";
   }
 
   const derived_model& m_;

@@ -291,9 +291,36 @@ void check_toml_nesting(const std::string& s, const std::string& file) {
   }
 }
 
+// toml11 3.7 reads out of bounds when a literal string holds invalid UTF-8 (it resets a
+// location to an iterator of another buffer; found by fuzz/fuzz_model.cpp, ASan
+// heap-buffer-overflow, bad_input/fuzz_invalid_utf8_literal_string). TOML is UTF-8, so
+// check that first (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF).
+void check_utf8(const std::string& s, const std::string& file) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = p[i];
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len != 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (p[i + k] & 0xC0) == 0x80;
+    if (ok && len > 1) {
+      unsigned cp = c & (0x7F >> len);
+      for (std::size_t k = 1; k < len; ++k) cp = (cp << 6) | (p[i + k] & 0x3F);
+      ok = cp >= (len == 2 ? 0x80u : len == 3 ? 0x800u : 0x10000u) && cp <= 0x10FFFF && (cp < 0xD800 || cp > 0xDFFF);
+    }
+    if (!ok) {
+      const auto line = std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(i), '\n') + 1;
+      throw input_error(file, "", "TOML syntax error: not valid UTF-8 (byte " + std::to_string(i + 1) + ", line " +
+                                      std::to_string(line) + ")");
+    }
+    i += len;
+  }
+}
+
 }  // namespace
 
 model read_model_string(const std::string& text, const std::string& file) {
+  check_utf8(text, file);
   check_toml_nesting(text, file);
   toml::value root;
   try {

@@ -119,10 +119,7 @@ std::vector<file_case> file_cases() {
   return cases;
 }
 
-class File : public testing::TestWithParam<file_case> {};
-
-TEST_P(File, GivesOneLineErrorAndStatus2) {
-  const file_case& c = GetParam();
+void check_file_case(const file_case& c) {
   ASSERT_FALSE(c.expect.empty()) << c.path << ": no '# expect:' line";
   const std::string args = replace_all(replace_all(c.command, "{file}", c.path), "{work}", work);
   const auto r = sh(args, c.timeout);
@@ -135,8 +132,6 @@ TEST_P(File, GivesOneLineErrorAndStatus2) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BadInput, File, testing::ValuesIn(file_cases()),
-                         [](const testing::TestParamInfo<file_case>& info) { return info.param.name; });
 
 // ---- command lines ------------------------------------------------------------------
 
@@ -168,10 +163,7 @@ std::vector<command_case> command_cases() {
   return cases;
 }
 
-class CommandLine : public testing::TestWithParam<command_case> {};
-
-TEST_P(CommandLine, GivesOneLineErrorAndStatus2) {
-  const command_case& c = GetParam();
+void check_command_case(const command_case& c) {
   ASSERT_FALSE(c.expect.empty()) << "command_lines.txt:" << c.line << ": no ' ==> <fragment>'";
   const std::string args = replace_all(c.args, "{work}", work);
   const int timeout = args.rfind("run", 0) == 0 ? 300 : 20;
@@ -186,10 +178,6 @@ TEST_P(CommandLine, GivesOneLineErrorAndStatus2) {
   expect_one_line_error(r, c.expect, what);
 }
 
-INSTANTIATE_TEST_SUITE_P(BadInput, CommandLine, testing::ValuesIn(command_cases()),
-                         [](const testing::TestParamInfo<command_case>& info) {
-                           return "line_" + std::to_string(info.param.line);
-                         });
 
 // ---- files that cannot be in the corpus ---------------------------------------------
 
@@ -229,7 +217,7 @@ TEST(BadInputDeterminism, TwoRunsOfTheSameSceneGiveByteIdenticalTrajectories) {
   const auto second = sh(scene + b, 300);
   ASSERT_EQ(second.code, 0) << second.out;
   const std::string csv_a = slurp(a + "/trajectory.csv"), csv_b = slurp(b + "/trajectory.csv");
-  ASSERT_EQ(std::count(csv_a.begin(), csv_a.end(), '\n'), 1 + 160);  // header, t_0 .. t_160
+  ASSERT_EQ(std::count(csv_a.begin(), csv_a.end(), '\n'), 1 + 161);  // header, t_0 .. t_160
   EXPECT_TRUE(csv_a == csv_b) << "trajectory.csv differs between two runs of the same scene";
   // The generator itself is deterministic too (the cache key is the header's content).
   const std::string h1 = work + "/determinism_1.hpp", h2 = work + "/determinism_2.hpp";
@@ -238,4 +226,31 @@ TEST(BadInputDeterminism, TwoRunsOfTheSameSceneGiveByteIdenticalTrajectories) {
   EXPECT_TRUE(slurp(h1) == slurp(h2));
 }
 
+// One test per case, named BadInputFile.<file stem> and BadInputCommandLine.line_<N>
+// (registered by hand: value-parameterised tests would put GetParam() dumps in ctest's names).
+template <class Case>
+class case_test : public testing::Test {
+ public:
+  case_test(Case c, void (*check)(const Case&)) : c_(std::move(c)), check_(check) {}
+  void TestBody() override { check_(c_); }
+
+ private:
+  Case c_;
+  void (*check_)(const Case&);
+};
+
+template <class Case>
+void register_case(const char* suite, const std::string& name, const Case& c, void (*check)(const Case&)) {
+  testing::RegisterTest(suite, name.c_str(), nullptr, nullptr, __FILE__, __LINE__,
+                        [c, check]() -> testing::Test* { return new case_test<Case>(c, check); });
+}
+
 }  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  for (const auto& c : file_cases()) register_case("BadInputFile", c.name, c, check_file_case);
+  for (const auto& c : command_cases())
+    register_case("BadInputCommandLine", "line_" + std::to_string(c.line), c, check_command_case);
+  return RUN_ALL_TESTS();
+}
