@@ -31,20 +31,21 @@ using namespace tfem;
 struct scheme_choice {
   std::optional<int> k;
   std::string quadrature;
+  bool quadrature_given = false;  // on the command line (possibly as "")
 };
 
 // Command line first, then the model's [scene], then the documented defaults
 // (k = 1, quadrature gauss:k).
 void resolve(const model& m, scheme_choice& c, int& k, quadrature_spec& q) {
   k = c.k ? *c.k : (m.defaults.k ? *m.defaults.k : 1);
-  std::string qt = !c.quadrature.empty() ? c.quadrature
+  std::string qt = c.quadrature_given       ? c.quadrature
                    : m.defaults.quadrature ? *m.defaults.quadrature
                                            : "gauss:" + std::to_string(k);
   try {
     q = parse_quadrature(qt);
   } catch (const std::invalid_argument& e) {
-    const std::string key = !c.quadrature.empty() ? "--quadrature" : "[scene] quadrature";
-    throw std::invalid_argument((c.quadrature.empty() ? m.file + ": " : std::string()) + key + ": " + e.what());
+    const std::string key = c.quadrature_given ? "--quadrature" : "[scene] quadrature";
+    throw std::invalid_argument((c.quadrature_given ? std::string() : m.file + ": ") + key + ": " + e.what());
   }
   if (!c.k && m.defaults.k && (*m.defaults.k < 1 || *m.defaults.k > max_k))
     throw std::invalid_argument(m.file + ": [scene] k: must be between 1 and " + std::to_string(max_k) + " (got " +
@@ -63,7 +64,12 @@ std::string format_exact(const GiNaC::ex& e) {
 }
 
 int cmd_tableau(int k, const std::string& quad, bool json) {
-  const quadrature_spec q = parse_quadrature(quad);
+  quadrature_spec q;
+  try {
+    q = parse_quadrature(quad);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--quadrature: ") + e.what());
+  }
   check_scheme_request(k, q);
   const scheme_tables s = assemble(k, make_rule(q));
   const rk_tableau t = tableau(s);
@@ -228,8 +234,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // One line, like every other error (CLI11's own printer adds a second line).
+    return fail(e.what());
   }
+  if (gen->count("--quadrature") + run->count("--quadrature") > 0) choice.quadrature_given = true;
   if (k_opt != 0 || (gen->count("--k") + run->count("--k")) > 0) choice.k = k_opt;
 
   for (const auto& [name, sub] : tools) {
@@ -260,7 +269,22 @@ int main(int argc, char** argv) {
     const form_request form = form_text == "full"         ? form_request::full
                               : form_text == "eliminated" ? form_request::eliminated
                                                           : form_request::automatic;
-    const generated_scheme g = generate(m, k, q, label.empty() ? model_path : label, form);
+    // Errors about k or the quadrature name the option; when the value came from the
+    // model's [scene], name the file and the key instead.
+    auto generate_named = [&]() {
+      try {
+        return generate(m, k, q, label.empty() ? model_path : label, form);
+      } catch (const std::invalid_argument& e) {
+        std::string msg = e.what();
+        auto from_scene = [&](const std::string& opt, const std::string& key, bool given) {
+          if (!given && msg.rfind(opt, 0) == 0) msg = m.file + ": " + key + msg.substr(opt.size());
+        };
+        from_scene("--quadrature", "[scene] quadrature", choice.quadrature_given);
+        from_scene("--k", "[scene] k", choice.k.has_value());
+        throw std::invalid_argument(msg);
+      }
+    };
+    const generated_scheme g = generate_named();
 
     if (*gen) {
       std::ofstream out(out_file, std::ios::binary);
@@ -276,20 +300,22 @@ int main(int argc, char** argv) {
     }
 
     // run
+    // What the command line gave, not the value: `--h nan` is an error, not "use the scene".
     const bool variable_steps = run->count("--steps") + run->count("--random-steps") > 0;
-    if (std::isnan(h) && !variable_steps) {
+    bool has_h = run->count("--h") > 0, has_T = run->count("--T") > 0;
+    if (!has_h && !variable_steps) {
       if (!m.defaults.h) return fail(m.file + ": [scene] h: missing; give --h");
       h = *m.defaults.h;
+      has_h = true;
     }
-    if (std::isnan(T) && run->count("--steps") == 0) {
+    if (!has_T && run->count("--steps") == 0) {
       if (!m.defaults.T) return fail(m.file + ": [scene] T: missing; give --T");
       T = *m.defaults.T;
+      has_T = true;
     }
-    if (!(variable_steps && std::isnan(h)) && (!(h > 0) || !std::isfinite(h)))
-      return fail("--h: the time step must be a positive finite number");
-    if (!(run->count("--steps") && std::isnan(T)) && (!(T >= 0) || !std::isfinite(T)))
-      return fail("--T: the end time must be a finite number >= 0");
-    if (T / h > 1e10) return fail("--h/--T: more than 1e10 steps requested");
+    if (has_h && (!(h > 0) || !std::isfinite(h))) return fail("--h: the time step must be a positive finite number");
+    if (has_T && (!(T >= 0) || !std::isfinite(T))) return fail("--T: the end time must be a finite number >= 0");
+    if (has_h && has_T && T / h > 1e10) return fail("--h/--T: more than 1e10 steps requested");
     if (max_iter < 0) return fail("--max-iterations: must be >= 1");
     const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
     std::vector<std::string> args = {r.executable, "--h", std::to_string(0), "--T", "0", "--out", out_dir};
@@ -300,8 +326,8 @@ int main(int argc, char** argv) {
     args[4] = buf;
     // With --steps / --random-steps, h (and with --steps, T) from the scene are not passed;
     // given explicitly, they are, and the runner says they are not allowed.
-    if (std::isnan(T)) args.erase(args.begin() + 3, args.begin() + 5);
-    if (std::isnan(h)) args.erase(args.begin() + 1, args.begin() + 3);
+    if (!has_T) args.erase(args.begin() + 3, args.begin() + 5);
+    if (!has_h) args.erase(args.begin() + 1, args.begin() + 3);
     if (run->count("--steps")) args.insert(args.end(), {"--steps", steps_file});
     if (run->count("--random-steps")) args.insert(args.end(), {"--random-steps", random_steps});
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});

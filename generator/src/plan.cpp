@@ -21,12 +21,14 @@ namespace {
 int total_degree(const ex& f, const std::vector<GiNaC::symbol>& vars) {
   GiNaC::lst l;
   for (const auto& v : vars) l.append(v);
-  const ex e = f.expand();
+  // No expand(): it can take forever on (q + p)^1000000; degree() of the unexpanded form
+  // is an upper bound (exact unless terms cancel), and a higher Gauss rule stays exact.
+  const ex e = f;
   if (!e.is_polynomial(l)) return -1;
   const GiNaC::symbol lambda("lambda");
   GiNaC::exmap scale;
   for (const auto& v : vars) scale[v] = lambda * v;
-  return e.subs(scale).expand().degree(lambda);
+  return e.subs(scale).degree(lambda);
 }
 
 bool separable(const derived_model& m) {
@@ -76,14 +78,14 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
         else if (k != 1) why += " and k = " + std::to_string(k);
         else why += " and it is not separable as T(p) + V(q)";
         throw std::invalid_argument(
-            "--quadrature exact: does not apply to model '" + m.source.name + "': " + why +
+            "--quadrature: 'exact' does not apply to model '" + m.source.name + "': " + why +
             " (the divided difference (26) needs one degree of freedom, k = 1 and H = T(p) + V(q)); " + others);
       }
       break;
     }
     case quadrature_kind::discrete_gradient:
       if (k != 1)
-        throw std::invalid_argument("--quadrature discrete-gradient: the rule (47) is defined for k = 1 only (got k = " +
+        throw std::invalid_argument("--quadrature: 'discrete-gradient': the rule (47) is defined for k = 1 only (got k = " +
                                     std::to_string(k) + ")");
       p.integrals = integral_kind::discrete_gradient;
       p.explanation = "discrete-gradient: the nonstandard rule (47)";
