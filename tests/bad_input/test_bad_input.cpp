@@ -30,6 +30,8 @@
 
 namespace fs = std::filesystem;
 
+#include "../support/command.hpp"
+
 namespace {
 
 const std::string tfem = TFEM_BINARY;
@@ -37,28 +39,14 @@ const std::string src = TFEM_SOURCE_DIR;
 const std::string work = TFEM_TEST_WORK_DIR;
 const std::string corpus_dir = "tests/bad_input";  // relative to src: error lines name it so
 
-struct result {
-  int code;         // exit status; 128 + N for a signal N (as timeout(1) reports it), 124 on timeout
-  std::string out;  // stdout and stderr together
-};
+using result = tfem_test::command_result;  // code 124 on timeout
 
 result sh(const std::string& args, int timeout_seconds) {
-  const std::string full = "cd '" + src + "' && TFEM_CACHE_DIR='" + work + "/cache' timeout -k 5 " +
-                           std::to_string(timeout_seconds) + " " + tfem + " " + args + " </dev/null 2>&1";
-  FILE* p = popen(full.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0), out};
+  return tfem_test::run_command("timeout -k 5 " + std::to_string(timeout_seconds) + " " + tfem + " " + args + " </dev/null",
+                                src, work + "/cache");
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return tfem_test::read_file(path); }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size()))

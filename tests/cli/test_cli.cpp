@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+
+#include "../support/command.hpp"
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -22,29 +24,10 @@ const std::string tfem = TFEM_BINARY;
 const std::string src = TFEM_SOURCE_DIR;
 const std::string work = TFEM_TEST_WORK_DIR;
 
-struct result {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-result sh(const std::string& cmd) {
-  const std::string full = "cd '" + src + "' && TFEM_CACHE_DIR='" + work + "/cache' " + cmd + " 2>&1";
-  FILE* p = popen(full.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int count_lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+using result = tfem_test::command_result;
+result sh(const std::string& cmd) { return tfem_test::run_command(cmd, src, work + "/cache"); }
+std::string slurp(const std::string& path) { return tfem_test::read_file(path); }
+using tfem_test::count_lines;
 
 TEST(Cli, RunWritesTrajectoryAndSummaryAsTheSpecSays) {
   const std::string dir = work + "/run_ok";
