@@ -438,7 +438,6 @@ class header_writer {
     out_ << doc[what] << "  " << sig[what] << "\n" << names.declarations("    ", "z", T) << temps;
     for (std::size_t e = 0; e < exprs.size(); ++e)
       out_ << "    const " << T << " " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
-    auto m = [&](int r, int c) { return "m" + (r <= c ? idx(r, c) : idx(c, r)) + "_"; };
     // Sylvester's criterion and the adjugate.
     const std::string fail = what == 0 ? "return T(NAN);" : "return 1;";
     if (n == 1) {
