@@ -23,6 +23,8 @@ struct scheme {
   static constexpr const char* model_name = "fpu";
   static constexpr const char* quadrature_name = "gauss:2";
   static constexpr const char* form = "eliminated";
+  // What Newton solves for (docs/generated-interface.md).
+  static constexpr const char* unknowns = "q increments";
   static constexpr std::array<const char*, n_state> state_names{"q1", "q2", "q3", "q4", "q5", "q6", "p1", "p2", "p3", "p4", "p5", "p6"};
   static constexpr std::array<const char*, n_invariants> invariant_names{"I1", "I2", "I3", "I_total"};
   static constexpr std::array<double, k + 1> nodes{0.0, (1.0 / 2), 1.0};

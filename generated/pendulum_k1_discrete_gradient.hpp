@@ -20,6 +20,8 @@ struct scheme {
   static constexpr const char* model_name = "pendulum";
   static constexpr const char* quadrature_name = "discrete-gradient";
   static constexpr const char* form = "full";
+  // What Newton solves for (docs/generated-interface.md).
+  static constexpr const char* unknowns = "nodal increments";
   static constexpr std::array<const char*, n_state> state_names{"q", "p"};
   static constexpr std::array<const char*, n_invariants> invariant_names{};
   static constexpr std::array<double, k + 1> nodes{0.0, 1.0};

@@ -21,6 +21,8 @@ struct scheme {
   static constexpr const char* model_name = "pendulum";
   static constexpr const char* quadrature_name = "trapezoidal";
   static constexpr const char* form = "full";
+  // What Newton solves for (docs/generated-interface.md).
+  static constexpr const char* unknowns = "nodal increments";
   static constexpr std::array<const char*, n_state> state_names{"q", "p"};
   static constexpr std::array<const char*, n_invariants> invariant_names{};
   static constexpr std::array<double, k + 1> nodes{0.0, 1.0};
@@ -155,30 +157,24 @@ struct scheme {
   }
 
   // Residual and its exact tangent dR/dd (column-major): A (x) Id - h sum_l W_Il N_Jl Jmat Hess H.
-  // The assembly is unrolled by the generator: one statement per structurally nonzero
-  // Hessian entry and element block, with W_Il N_Jl folded into the literal.
+  // The generator writes one assignment per entry of K, with the structurally zero
+  // Hessian entries left out and W_Il N_Jl folded into the literals: no zeroing pass, no
+  // scatter, no read-modify-write of K (measured against a hand-written Gauss2: the loop
+  // version of this assembly cost 1.4-1.5x per step, tfem bench --only handwritten).
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
     residual_start(d, R);
-    for (int c = 0; c < n_unknowns * n_unknowns; ++c) K[c] = 0.0;
-    for (int I = 0; I < k; ++I)
-      for (int J = 0; J < k; ++J)
-        for (int i = 0; i < n_state; ++i) K[(J * n_state + i) * n_unknowns + I * n_state + i] = A[I][J];
-    double zl[n_state], g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
-    stage_value(0, z1, d, zl);
-    if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;
-    residual_add_force(0, h, g, R);
-    stage_value(1, z1, d, zl);
-    if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;
-    residual_add_force(1, h, g, R);
-    {
-      const double v = h * hs[0];
-      K[1] += 0.5 * v;
+    double zl[n_state], g[n_state], v[n_quad][n_hessian > 0 ? n_hessian : 1];
+    for (int l = 0; l < n_quad; ++l) {
+      stage_value(l, z1, d, zl);
+      if (const int fault = gradient_hessian(P, zl, g, v[l])) return fault;
+      residual_add_force(l, h, g, R);
+      for (int e = 0; e < n_hessian; ++e) v[l][e] *= h;  // v = h Hess H(z(xi_l)), pattern entries
     }
-    {
-      const double v = h * hs[1];
-      K[2] += -0.5 * v;
-    }
+    K[0] = 1.0;
+    K[1] = 0.5 * v[1][0];
+    K[2] = -0.5 * v[1][1];
+    K[3] = 1.0;
     return 0;
   }
 

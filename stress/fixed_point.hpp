@@ -67,7 +67,12 @@ class fixed_point_stepper {
       if (report.last_increment <= tol_.increment_tol * std::fmax(1.0, scale)) {
         Scheme::residual(P_, z.data(), x.data(), h, R.data());
         report.residual_norm = R.template lpNorm<Eigen::Infinity>();
-        if (report.residual_norm <= tol_.residual_tol * x.template lpNorm<Eigen::Infinity>() + 64 * DBL_EPSILON * scale) {
+        // Newton's residual test (newton.hpp) with the iteration matrix L in the place of the
+        // tangent: the residual of the eliminated form has the scale of L x (M / h), and its
+        // rounding grows with ||L||. Without that factor (as here before) converged steps at
+        // omega = 1000 were rejected as stalled at residuals of 5e-14.
+        const double xn = x.template lpNorm<Eigen::Infinity>();
+        if (report.residual_norm <= l_norm_ * (tol_.residual_tol * xn + 64 * DBL_EPSILON * (xn + scale))) {
           Scheme::nodes_from_unknowns(P_, z.data(), x.data(), h, dz.data());
           z += dz.template tail<Scheme::n_state>();
           report.converged = true;
@@ -89,13 +94,14 @@ class fixed_point_stepper {
         for (int i = 0; i < ndof; ++i)
           for (int j = 0; j < ndof; ++j) L(I * ndof + i, J * ndof + j) = Scheme::E[I][J] * Mc[i][j] / h;
     lu_.compute(L);
+    l_norm_ = L.cwiseAbs().rowwise().sum().maxCoeff();
     h_ = h;
   }
 
   typename Scheme::parameters P_;
   tfem::newton_options tol_;  // only the two tolerances are used
   int max_iterations_;
-  double h_ = 0.0;
+  double h_ = 0.0, l_norm_ = 1.0;  // l_norm_ = ||L||_inf
   Eigen::PartialPivLU<Eigen::Matrix<double, n, n>> lu_;
 };
 

@@ -88,10 +88,10 @@ std::string one_case(const char* label, double omega, double h_omega, double T, 
                                                csv_table::cell(h_omega), csv_table::cell(h), "1e-10"});
   line += plain;
   // In the eliminated form the residual has the scale of a momentum and its rounding is
-  // about eps |q| h |d2V/dq2| = eps |q| h omega^2, which for omega = 1000 exceeds the
-  // acceptance level residual_tol |x| + 64 eps |z_1| of newton_options: Newton then stalls
-  // at round-off without being accepted. Repeated with residual_tol = 1e-8 (still far
-  // below the discretisation error) to tell that apart from real non-convergence.
+  // about eps |q| h |d2V/dq2| = eps |q| h omega^2; both solvers scale their residual floor
+  // with the norm of their iteration matrix (K, resp. L) for that reason. Should either
+  // still fail or stall, the case is repeated with residual_tol = 1e-8 (still far below
+  // the discretisation error) to tell round-off from real non-convergence.
   if (plain.find("FAILED") != std::string::npos || plain.find("STALLED") != std::string::npos) {
     tfem::newton_options loose;
     loose.residual_tol = 1e-8;

@@ -1,5 +1,7 @@
 #include "emit.hpp"
 
+#include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -148,6 +150,7 @@ class header_writer {
     if (eliminated) residuals_eliminated();
     else if (plan_.integrals == integral_kind::divided_difference) residuals_divided_difference();
     else if (plan_.integrals == integral_kind::discrete_gradient) residuals_discrete_gradient();
+    else if (plan_.stage_unknowns) residuals_stage();
     else residuals();
     unknown_mapping();
     out_ << "};\n\n}  // namespace " << ns() << "\n";
@@ -169,6 +172,10 @@ class header_writer {
     if (eliminated())
       out_ << "// Eliminated form (Tables II-IV generalised to any k and n): Newton on the nodal\n"
            << "// increments of q only; the momenta follow from the update formulas.\n";
+    else if (plan_.stage_unknowns)
+      out_ << "// Full z = (q, p) system of Table V generalised to any k: residual (41) in the stage\n"
+           << "// increments Y_l = z(xi_l) - z_1 (a rule with k nodes: the Runge-Kutta form (A.1)-(A.3))\n"
+           << "// and its exact tangent.\n";
     else
       out_ << "// Full z = (q, p) system of Table V generalised to any k: residual (41) in the\n"
            << "// increments d_J = z_J - z_1 and its exact tangent.\n";
@@ -194,6 +201,10 @@ class header_writer {
          << "  static constexpr const char* model_name = " << quoted(src.name) << ";\n"
          << "  static constexpr const char* quadrature_name = " << quoted(plan_.requested.name()) << ";\n"
          << "  static constexpr const char* form = " << quoted(form_name(plan_.form)) << ";\n"
+         << "  // What Newton solves for (docs/generated-interface.md).\n"
+         << "  static constexpr const char* unknowns = "
+         << quoted(eliminated() ? "q increments" : plan_.stage_unknowns ? "stage increments" : "nodal increments")
+         << ";\n"
          << "  static constexpr std::array<const char*, n_state> state_names{" << join(names, ", ") << "};\n"
          << "  static constexpr std::array<const char*, n_invariants> invariant_names{" << join(inv, ", ") << "};\n";
     std::vector<std::string> nodes;
@@ -258,7 +269,7 @@ class header_writer {
       vector_table("e", "[k]", el.e);
       table("G", "[k][k]", G);
       vector_table("g1", "[k]", gm1);
-    } else {
+    } else if (!plan_.stage_unknowns) {
       for (int I = 0; I < k; ++I) {
         rows.emplace_back();
         for (int J = 0; J < k; ++J) rows.back().push_back(s_.A(I, J));
@@ -274,6 +285,26 @@ class header_writer {
     }
     out_ << "  // Quadrature " << s_.rule.spec.name() << ", nodes xi_l = " << join(xi, ", ")
          << (s_.rule.closed_form ? " (closed form)" : " (rounded from 60 digits)") << ".\n";
+    if (plan_.stage_unknowns) {
+      // a = N^T A^-1 W ((A.1)-(A.3)); D = N^-T maps stage increments to nodal ones.
+      const rk_tableau t = tableau(s_);
+      GiNaC::matrix NT(nq, k);
+      for (std::size_t l = 0; l < nq; ++l)
+        for (int J = 0; J < k; ++J) NT(l, J) = s_.N[J][l];
+      const GiNaC::matrix D = NT.inverse();
+      std::vector<std::vector<ex>> Drows(k, std::vector<ex>(nq));
+      for (int J = 0; J < k; ++J)
+        for (std::size_t l = 0; l < nq; ++l) Drows[J][l] = D(J, l);
+      out_ << "  // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),\n"
+           << "  // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments\n"
+           << "  // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.\n";
+      table("a", "[n_quad][n_quad]", t.a);
+      table("D", "[k][n_quad]", Drows);
+      out_ << "  // N_Jl = M_J(xi_l), J = 2..k+1: Y_l = sum_J N_Jl d_J (M_1 drops out, (43)).\n";
+      table("N", "[k][n_quad]", s_.N);
+      out_ << "\n";
+      return;
+    }
     out_ << "  // W_Il = w_l M~_I(xi_l): weighted test functions at the quadrature nodes.\n";
     table("W", "[k][n_quad]", s_.W);
     out_ << "  // N_Jl = M_J(xi_l), J = 2..k+1: z(xi_l) = z_1 + sum_J N_Jl d_J (M_1 drops out, (43)).\n";
@@ -721,6 +752,29 @@ class header_writer {
 )";
       return;
     }
+    if (plan_.stage_unknowns) {
+      out_ << R"(  // Stage form: d_J = sum_l D_Jl Y_l.
+  static int nodes_from_unknowns(const parameters&, const double*, const double* y, double, double* dz) {
+    for (int J = 0; J < k; ++J)
+      for (int i = 0; i < n_state; ++i) {
+        double s = 0.0;
+        for (int l = 0; l < n_quad; ++l) s += D[J][l] * y[l * n_state + i];
+        dz[J * n_state + i] = s;
+      }
+    return 0;
+  }
+  // Y_l = sum_J N_Jl d_J, e.g. of a predictor's nodal increments.
+  static void unknowns_from_nodes(const double* dz, double* y) {
+    for (int l = 0; l < n_quad; ++l)
+      for (int i = 0; i < n_state; ++i) {
+        double s = 0.0;
+        for (int J = 0; J < k; ++J) s += N[J][l] * dz[J * n_state + i];
+        y[l * n_state + i] = s;
+      }
+  }
+)";
+      return;
+    }
     out_ << R"(  // Full form: the unknowns are the nodal increments themselves.
   static int nodes_from_unknowns(const parameters&, const double*, const double* x, double, double* dz) {
     for (int i = 0; i < n_unknowns; ++i) dz[i] = x[i];
@@ -996,6 +1050,76 @@ class header_writer {
          << "      M[J] = v;\n    }\n  }\n\n";
   }
 
+  void residuals_stage() {
+    out_ << R"(  // R_l = Y_l - h sum_m a_lm Jmat grad H(z_1 + Y_m), l = 1..k: (41) times N^T A^-1.
+  // G[m] = grad H at stage m; dq/dt = dH/dp, dp/dt = -dH/dq (3).
+  static void stage_residual(const double* y, double h, const double (*G)[n_state], double* R) {
+    for (int l = 0; l < n_quad; ++l)
+      for (int i = 0; i < ndof; ++i) {
+        double sq = 0.0, sp = 0.0;
+        for (int m = 0; m < n_quad; ++m) {
+          sq += a[l][m] * G[m][ndof + i];
+          sp += a[l][m] * G[m][i];
+        }
+        R[l * n_state + i] = y[l * n_state + i] - h * sq;
+        R[l * n_state + ndof + i] = y[l * n_state + ndof + i] + h * sp;
+      }
+  }
+
+  // Residual in the stage increments y (docs/generated-interface.md).
+  static int residual(const parameters& P, const double* z1, const double* y, double h, double* R) {
+    double G[n_quad][n_state];
+    for (int m = 0; m < n_quad; ++m) {
+      double zm[n_state];
+      for (int i = 0; i < n_state; ++i) zm[i] = z1[i] + y[m * n_state + i];
+      if (const int fault = gradient(P, zm, G[m])) return fault;
+    }
+    stage_residual(y, h, G, R);
+    return 0;
+  }
+
+  // Residual and its exact tangent (column-major): blocks delta_lm Id - h a_lm Jmat Hess H(z_1 + Y_m),
+  // one assignment per entry with the structurally zero Hessian entries left out (no
+  // zeroing pass, no scatter: see tfem bench --only handwritten).
+  static int residual_tangent(const parameters& P, const double* z1, const double* y, double h, double* R,
+                              double* K) {
+    double G[n_quad][n_state], hs[n_quad][n_hessian > 0 ? n_hessian : 1], ha[n_quad][n_quad];
+    for (int m = 0; m < n_quad; ++m) {
+      double zm[n_state];
+      for (int i = 0; i < n_state; ++i) zm[i] = z1[i] + y[m * n_state + i];
+      if (const int fault = gradient_hessian(P, zm, G[m], hs[m])) return fault;
+    }
+    stage_residual(y, h, G, R);
+    for (int l = 0; l < n_quad; ++l)
+      for (int m = 0; m < n_quad; ++m) ha[l][m] = h * a[l][m];
+)";
+    const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
+    const int ns = 2 * n_, nq = static_cast<int>(s_.rule.nodes.size()), nu = nq * ns;
+    std::map<std::pair<int, int>, int> entry;
+    for (std::size_t e = 0; e < pat.size(); ++e) entry[{pat[e].row, pat[e].col}] = static_cast<int>(e);
+    const rk_tableau t = tableau(s_);
+    for (int m = 0; m < nq; ++m)
+      for (int b = 0; b < ns; ++b)
+        for (int l = 0; l < nq; ++l)
+          for (int row = 0; row < ns; ++row) {
+            // Row `row` of block l differentiates R_q (row < n: -h a g_p, Hessian row a = row + n)
+            // or R_p (row >= n: +h a g_q, Hessian row a = row - n).
+            const int idx = (m * ns + b) * nu + l * ns + row;
+            const int hrow = row >= n_ ? row - n_ : row + n_;
+            std::string rhs = (l == m && row == b) ? "1.0" : "";
+            const auto it = entry.find({hrow, b});
+            if (it != entry.end() && !t.a[l][m].is_zero()) {
+              const bool minus = row < n_;
+              const std::string term = "ha[" + std::to_string(l) + "][" + std::to_string(m) + "] * hs[" +
+                                       std::to_string(m) + "][" + std::to_string(it->second) + "]";
+              if (rhs.empty()) rhs = (minus ? "-" : "") + term;
+              else rhs += (minus ? " - " : " + ") + term;
+            }
+            out_ << "    K[" << idx << "] = " << (rhs.empty() ? std::string("0.0") : rhs) << ";\n";
+          }
+    out_ << "    return 0;\n  }\n\n";
+  }
+
   void residuals() {
     out_ << R"(  // z(xi_l) = z_1 + sum_J N_Jl d_J.
   static void stage_value(int l, const double* z1, const double* d, double* zl) {
@@ -1040,46 +1164,51 @@ class header_writer {
   }
 
   // Residual and its exact tangent dR/dd (column-major): A (x) Id - h sum_l W_Il N_Jl Jmat Hess H.
-  // The assembly is unrolled by the generator: one statement per structurally nonzero
-  // Hessian entry and element block, with W_Il N_Jl folded into the literal.
+  // The generator writes one assignment per entry of K, with the structurally zero
+  // Hessian entries left out and W_Il N_Jl folded into the literals: no zeroing pass, no
+  // scatter, no read-modify-write of K (measured against a hand-written Gauss2: the loop
+  // version of this assembly cost 1.4-1.5x per step, tfem bench --only handwritten).
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
     residual_start(d, R);
-    for (int c = 0; c < n_unknowns * n_unknowns; ++c) K[c] = 0.0;
-    for (int I = 0; I < k; ++I)
-      for (int J = 0; J < k; ++J)
-        for (int i = 0; i < n_state; ++i) K[(J * n_state + i) * n_unknowns + I * n_state + i] = A[I][J];
-    double zl[n_state], g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
+    double zl[n_state], g[n_state], v[n_quad][n_hessian > 0 ? n_hessian : 1];
+    for (int l = 0; l < n_quad; ++l) {
+      stage_value(l, z1, d, zl);
+      if (const int fault = gradient_hessian(P, zl, g, v[l])) return fault;
+      residual_add_force(l, h, g, R);
+      for (int e = 0; e < n_hessian; ++e) v[l][e] *= h;  // v = h Hess H(z(xi_l)), pattern entries
+    }
 )";
-    // Row a of Hess H lands in row a + n (a < n, sign +h) or a - n (a >= n, sign -h) of K.
+    // Row a of Hess H lands in row a + n (a < n, sign -h) or a - n (a >= n, sign +h) of K:
+    // R_q = ... - h W g_p, R_p = ... + h W g_q.
     const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
     const int ns = 2 * n_, nu = s_.k * ns;
-    for (std::size_t l = 0; l < s_.rule.nodes.size(); ++l) {
-      out_ << "    stage_value(" << l << ", z1, d, zl);\n"
-           << "    if (const int fault = gradient_hessian(P, zl, g, hs)) return fault;\n"
-           << "    residual_add_force(" << l << ", h, g, R);\n";
-      for (std::size_t e = 0; e < pat.size(); ++e) {
-        const int a = pat[e].row, b = pat[e].col;
-        const int row = a < n_ ? a + n_ : a - n_;
-        bool first = true;
+    std::map<std::pair<int, int>, int> entry;
+    for (std::size_t e = 0; e < pat.size(); ++e) entry[{pat[e].row, pat[e].col}] = static_cast<int>(e);
+    for (int J = 0; J < s_.k; ++J)
+      for (int b = 0; b < ns; ++b)
         for (int I = 0; I < s_.k; ++I)
-          for (int J = 0; J < s_.k; ++J) {
-            ex c = (s_.W[I][l] * s_.N[J][l]).expand();
-            if (a >= n_) c = -c;
-            if (c.is_zero()) continue;
-            if (first) {
-              out_ << "    {\n      const double v = h * hs[" << e << "];\n";
-              first = false;
-            }
+          for (int row = 0; row < ns; ++row) {
             const int idx = (J * ns + b) * nu + I * ns + row;
-            const double cv = to_double(c);
-            if (cv == 1.0) out_ << "      K[" << idx << "] += v;\n";
-            else if (cv == -1.0) out_ << "      K[" << idx << "] -= v;\n";
-            else out_ << "      K[" << idx << "] += " << cxx_literal(GiNaC::numeric(cv)) << " * v;\n";
+            const int a = row >= n_ ? row - n_ : row + n_;
+            std::vector<std::string> terms;
+            if (row == b && !s_.A(I, J).is_zero()) terms.push_back(entry_literal(s_.A(I, J)));
+            const auto it = entry.find({a, b});
+            if (it != entry.end())
+              for (std::size_t l = 0; l < s_.rule.nodes.size(); ++l) {
+                ex c = (s_.W[I][l] * s_.N[J][l]).expand();
+                if (a >= n_) c = -c;
+                if (c.is_zero()) continue;
+                const double cv = to_double(c);
+                const std::string vl = "v[" + std::to_string(l) + "][" + std::to_string(it->second) + "]";
+                if (terms.empty()) terms.push_back(cv == 1.0 ? vl : cv == -1.0 ? "-" + vl : cxx_literal(GiNaC::numeric(cv)) + " * " + vl);
+                else if (cv == 1.0) terms.push_back("+ " + vl);
+                else if (cv == -1.0) terms.push_back("- " + vl);
+                else if (cv < 0) terms.push_back("- " + cxx_literal(GiNaC::numeric(-cv)) + " * " + vl);
+                else terms.push_back("+ " + cxx_literal(GiNaC::numeric(cv)) + " * " + vl);
+              }
+            out_ << "    K[" << idx << "] = " << (terms.empty() ? std::string("0.0") : join(terms, " ")) << ";\n";
           }
-        if (!first) out_ << "    }\n";
-      }
-    }
     out_ << "    return 0;\n  }\n\n";
   }
 

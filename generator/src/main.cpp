@@ -293,9 +293,10 @@ int main(int argc, char** argv) {
       if (!out) return fail(out_file + ": cannot write the header");
       std::fprintf(stderr, "tfem: wrote %s (%s; cG(%d), %s; %s)\n", out_file.c_str(), g.namespace_name.c_str(), k,
                    g.plan.explanation.c_str(),
-                   g.plan.form == system_form::full
-                       ? "full form: Newton on z = (q, p), Table V"
-                       : "eliminated form: Newton on q only, momenta updated as in Tables II-IV");
+                   g.plan.form == system_form::eliminated
+                       ? "eliminated form: Newton on q only, momenta updated as in Tables II-IV"
+                   : g.plan.stage_unknowns ? "full form: Newton on z = (q, p), Table V, in stage increments"
+                                           : "full form: Newton on z = (q, p), Table V");
       return 0;
     }
 

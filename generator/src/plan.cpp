@@ -99,6 +99,8 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
         "degree 2k - 1 exactly");
   p.form = (form == form_request::full || !eliminable) ? system_form::full : system_form::eliminated;
   p.form_forced = form != form_request::automatic;
+  p.stage_unknowns = p.form == system_form::full && p.integrals == integral_kind::quadrature_rule &&
+                     p.rule.nodes.size() == static_cast<std::size_t>(k);
   return p;
 }
 

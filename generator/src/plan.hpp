@@ -9,6 +9,8 @@
 //  - The eliminated form (Tables II-IV generalised) when the system is natural
 //    with a constant mass matrix and the rule integrates the momentum terms
 //    M~_I M_J exactly (degree >= 2k - 1); otherwise the full z = (q, p) form.
+//  - In the full form with a k-node rule (gauss:k, midpoint for k = 1) the unknowns are the
+//    stage increments: the same equations, a tangent with k^2 instead of k^3 Hessian terms.
 #pragma once
 #include <string>
 
@@ -28,6 +30,9 @@ struct scheme_plan {
   quadrature_rule rule;  // the rule evaluated (for quadrature_rule)
   system_form form = system_form::full;
   bool form_forced = false;  // asked for explicitly: the namespace then says which
+  // Full form with a rule of exactly k nodes: Newton on the stage increments
+  // Y_l = z(xi_l) - z_1 (the Runge-Kutta form (A.1)-(A.3)) instead of the nodal ones.
+  bool stage_unknowns = false;
   std::string explanation;  // one line for `tfem gen` and the banner
 };
 

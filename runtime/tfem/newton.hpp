@@ -64,26 +64,30 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
   Eigen::PartialPivLU<matrix> lu;
   step_report report;
   const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
-  double tangent_norm = 1.0;  // ||K||_inf of the last tangent
+  double tangent_norm = 1.0;  // ||K||_inf of the last tangent, at the convergence test
 
   auto fail = [&](newton_status s) { report.status = s; return report; };
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     report.iterations = iteration;
     if (residual_tangent(x, R, K) != 0) return fail(newton_status::singular_mass_matrix);
     report.residual_norm = R.template lpNorm<Eigen::Infinity>();
-    if (!R.allFinite() || !K.allFinite()) return fail(newton_status::non_finite);
+    if (!R.allFinite()) return fail(newton_status::non_finite);
 
-    tangent_norm = K.cwiseAbs().rowwise().sum().maxCoeff();
+    // K is not scanned for NaN/Inf up front (N^2 tests per iteration, a tenth of a small
+    // step's cost): a non-finite entry reaches the pivots or dx, and only then is K looked at
+    // to tell a non-finite tangent from a singular one.
     lu.compute(K);
     const auto pivots = lu.matrixLU().diagonal();
     for (int i = 0; i < N; ++i)
-      if (pivots(i) == 0.0 || !std::isfinite(pivots(i))) return fail(newton_status::singular_tangent);
+      if (pivots(i) == 0.0 || !std::isfinite(pivots(i)))
+        return fail(K.allFinite() ? newton_status::singular_tangent : newton_status::non_finite);
     dx.noalias() = lu.solve(R);
     if (!dx.allFinite()) return fail(newton_status::non_finite);
     x -= dx;
     report.increment_norm = dx.template lpNorm<Eigen::Infinity>();
 
     if (report.increment_norm <= increment_limit) {
+      tangent_norm = K.cwiseAbs().rowwise().sum().maxCoeff();  // only needed for the residual test
       if (residual(x, R) != 0) return fail(newton_status::singular_mass_matrix);
       report.residual_norm = R.template lpNorm<Eigen::Infinity>();
       if (!R.allFinite()) return fail(newton_status::non_finite);

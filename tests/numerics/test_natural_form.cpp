@@ -56,7 +56,7 @@ TEST(NaturalForm, HessianMatchesCentralDifferencesOfTheGradient) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-2.0, 2.0);
   for (int trial = 0; trial < 50; ++trial) {
-    double z[4] = {U(rng), U(rng), U(rng), U(rng)}, g[4], hs[S::n_hessian];
+    double z[4] = {U(rng), U(rng), U(rng), U(rng)}, g[4], hs[S::n_hessian] = {};
     ASSERT_EQ(S::gradient_hessian(P, z, g, hs), 0);
     double full[4][4] = {};
     for (int e = 0; e < S::n_hessian; ++e) full[S::hessian_pattern[e][0]][S::hessian_pattern[e][1]] = hs[e];

@@ -277,10 +277,18 @@ void check_scheme(const char* stem, unsigned seed) {
     if (::testing::Test::HasFatalFailure()) return;
     std::fill(x2, x2 + nu, std::nan(""));
     S::unknowns_from_nodes(dz, x2);
-    for (int i = 0; i < nu; ++i) EXPECT_EQ(x2[i], d[i]) << "unknowns_from_nodes(nodes_from_unknowns(x)) component " << i;
-    for (int J = 0; J < S::k; ++J)
-      for (int i = 0; i < (elim ? n : ns); ++i)
-        EXPECT_EQ(dz[J * ns + i], d[J * (elim ? n : ns) + i]) << "node block " << J + 2 << " component " << i;
+    if (std::string_view(S::unknowns) == "stage increments") {
+      // x_l = sum_J N_Jl dz_J and dz_J = sum_l D_Jl x_l with D = N^-T: the round trip is the
+      // identity up to the rounding of two k-term sums, |D| |N| k eps |x| (|D| <= 2 for gauss:1..3).
+      const double xmax = max_abs(d, nu);
+      for (int i = 0; i < nu; ++i)
+        EXPECT_NEAR(x2[i], d[i], 16.0 * S::k * kEps * xmax) << "unknowns_from_nodes(nodes_from_unknowns(x)) component " << i;
+    } else {
+      for (int i = 0; i < nu; ++i) EXPECT_EQ(x2[i], d[i]) << "unknowns_from_nodes(nodes_from_unknowns(x)) component " << i;
+      for (int J = 0; J < S::k; ++J)
+        for (int i = 0; i < (elim ? n : ns); ++i)
+          EXPECT_EQ(dz[J * ns + i], d[J * (elim ? n : ns) + i]) << "node block " << J + 2 << " component " << i;
+    }
 
     // 4./5. At z1 and at the end value z1 + dz_{k+1}.
     for (int which = 0; which < 2; ++which) {
