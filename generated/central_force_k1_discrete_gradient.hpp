@@ -16,6 +16,8 @@ struct scheme {
   static constexpr int n_state = 4;
   static constexpr int k = 1;
   static constexpr int n_unknowns = k * n_state;
+  // residual<long double> exists: the runtime refines the converged step with it (cg_stepper).
+  static constexpr bool extended_refinement = true;
   static constexpr int n_invariants = 1;
   static constexpr const char* model_name = "central_force";
   static constexpr const char* quadrature_name = "discrete-gradient";
@@ -76,23 +78,25 @@ struct scheme {
 
   // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.
   // Returns 1 if M(q) is not positive definite.
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double r = z[0];
-    const double t_0 = r * r;
-    const double m00_ = P.m;
-    const double m01_ = 0.0;
-    const double m11_ = P.m * t_0;
-    const double dV0_ = (P.m * P.mu) / t_0;
-    const double dV1_ = 0.0;
-    const double dM0_11_ = 2.0 * (P.m * r);
-    const double det_ = m00_ * m11_ - m01_ * m01_;
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T r = z[0];
+    const T t_0 = r * r;
+    const T m00_ = P.m;
+    const T m01_ = 0.0;
+    const T m11_ = P.m * t_0;
+    const T dV0_ = (P.m * P.mu) / t_0;
+    const T dV1_ = 0.0;
+    const T dM0_11_ = 2.0 * (P.m * r);
+    const T det_ = m00_ * m11_ - m01_ * m01_;
     if (!(m00_ > 0 && det_ > 0)) return 1;
-    const double r_ = 1 / det_;
-    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const double v0_ = i00_ * z[2] + i01_ * z[3];
-    const double v1_ = i01_ * z[2] + i11_ * z[3];
-    const double dMv0_0_ = 0.0;
-    const double dMv0_1_ = dM0_11_ * v1_;
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    const T dMv0_0_ = 0.0;
+    const T dMv0_1_ = dM0_11_ * v1_;
     g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
     g[1] = dV1_;
     g[2] = v0_;
@@ -103,31 +107,32 @@ struct scheme {
   // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),
   // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.
   // Returns 1 if M(q) is not positive definite.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {
-    const double r = z[0];
-    const double t_0 = r * r;
-    const double m00_ = P.m;
-    const double m01_ = 0.0;
-    const double m11_ = P.m * t_0;
-    const double dV0_ = (P.m * P.mu) / t_0;
-    const double dV1_ = 0.0;
-    const double dM0_11_ = 2.0 * (P.m * r);
-    const double d2V00_ = -(2.0 * ((P.m * P.mu) / (t_0 * r)));
-    const double d2M00_11_ = 2.0 * P.m;
-    const double det_ = m00_ * m11_ - m01_ * m01_;
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {
+    const T r = z[0];
+    const T t_0 = r * r;
+    const T m00_ = P.m;
+    const T m01_ = 0.0;
+    const T m11_ = P.m * t_0;
+    const T dV0_ = (P.m * P.mu) / t_0;
+    const T dV1_ = 0.0;
+    const T dM0_11_ = 2.0 * (P.m * r);
+    const T d2V00_ = -(2.0 * ((P.m * P.mu) / (t_0 * r)));
+    const T d2M00_11_ = 2.0 * P.m;
+    const T det_ = m00_ * m11_ - m01_ * m01_;
     if (!(m00_ > 0 && det_ > 0)) return 1;
-    const double r_ = 1 / det_;
-    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const double v0_ = i00_ * z[2] + i01_ * z[3];
-    const double v1_ = i01_ * z[2] + i11_ * z[3];
-    const double dMv0_0_ = 0.0;
-    const double dMv0_1_ = dM0_11_ * v1_;
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    const T dMv0_0_ = 0.0;
+    const T dMv0_1_ = dM0_11_ * v1_;
     g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
     g[1] = dV1_;
     g[2] = v0_;
     g[3] = v1_;
-    const double w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
-    const double w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
+    const T w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
+    const T w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
     hs[0] = d2V00_ - 0.5 * (v1_ * d2M00_11_ * v1_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
     hs[1] = -w0_0_;
     hs[2] = -w0_1_;
@@ -179,9 +184,12 @@ struct scheme {
   // depends on d only, so Newton sees one smooth function on each side.
   // At d = 0, gbar = grad H(z_m).
   // Kg (optional, column-major) is the exact derivative d gbar / d d of the rule as evaluated.
-  static int discrete_gradient(const parameters& P, const double* z1, const double* d, double* gbar, double* Kg) {
-    double zm[n_state], z2[n_state], g[n_state], hm[n_state][n_state] = {}, hs[n_hessian > 0 ? n_hessian : 1];
-    double dd = 0.0, gd = 0.0;
+  // T = long double: the runtime's refinement of the converged step (cg_stepper) evaluates the
+  // rule with a 64-bit mantissa; T = double is the Newton iteration, operation for operation.
+  template <class T = double>
+  static int discrete_gradient(const parameters& P, const T* z1, const T* d, T* gbar, T* Kg) {
+    T zm[n_state], z2[n_state], g[n_state], hm[n_state][n_state] = {}, hs[n_hessian > 0 ? n_hessian : 1];
+    T dd = 0.0, gd = 0.0;
     for (int i = 0; i < n_state; ++i) {
       zm[i] = z1[i] + 0.5 * d[i];
       z2[i] = z1[i] + d[i];
@@ -191,14 +199,14 @@ struct scheme {
     if (fault) return fault;
     if (Kg)
       for (int e = 0; e < n_hessian; ++e) hm[hessian_pattern[e][0]][hessian_pattern[e][1]] = hs[e];
-    double hmd[n_state];  // Hess H(z_m) d
+    T hmd[n_state];  // Hess H(z_m) d
     for (int j = 0; j < n_state; ++j) {
       gd += g[j] * d[j];
-      double s = 0.0;
+      T s = 0.0;
       for (int i = 0; i < n_state; ++i) s += hm[j][i] * d[i];
       hmd[j] = s;
     }
-    double num = 0.0, dnum[n_state] = {}, dmax = 0.0, zmax = 0.0;
+    T num = 0.0, dnum[n_state] = {}, dmax = 0.0, zmax = 0.0;
     for (int i = 0; i < n_state; ++i) {
       dmax = std::fmax(dmax, std::fabs(d[i]));
       zmax = std::fmax(zmax, std::fabs(z1[i]));
@@ -206,11 +214,11 @@ struct scheme {
     const bool small_step = dmax <= guard_fraction * (1.0 + zmax);
     if (dd > 0.0 && small_step) {
       for (int l = 0; l < 8; ++l) {
-        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
+        T zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
         for (int i = 0; i < n_state; ++i) zl[i] = z1[i] + guard_nodes[l] * d[i];
         const int fl = Kg ? gradient_hessian(P, zl, gl, hl) : gradient(P, zl, gl);
         if (fl) return fl;
-        const double w = guard_weights[l];
+        const T w = guard_weights[l];
         for (int i = 0; i < n_state; ++i) num += w * (gl[i] - g[i]) * d[i];
         if (Kg) {
           for (int j = 0; j < n_state; ++j) dnum[j] += w * (gl[j] - g[j]);
@@ -221,35 +229,37 @@ struct scheme {
       for (int j = 0; j < n_state; ++j) dnum[j] -= 0.5 * hmd[j];
     }
     if (!small_step) {
-      // H in long double: its rounding eps_ld |H| / |d| in c d stays far below eps |grad H|.
+      // H in long double: its rounding eps_ld |H| / |d| in c d stays far below eps |grad H|
+      // (for T = long double, gbar . d = H(z_2) - H(z_1) holds to the rounding of H itself).
       long double l1[n_state], l2[n_state];
       for (int i = 0; i < n_state; ++i) {
         l1[i] = z1[i];
         l2[i] = static_cast<long double>(z1[i]) + d[i];
       }
-      num = static_cast<double>(hamiltonian(P, l2) - hamiltonian(P, l1) - static_cast<long double>(gd));
+      num = static_cast<T>(hamiltonian(P, l2) - hamiltonian(P, l1) - static_cast<long double>(gd));
       if (Kg) {
-        double g2[n_state];
+        T g2[n_state];
         if (const int f2 = gradient(P, z2, g2)) return f2;
         for (int j = 0; j < n_state; ++j) dnum[j] = g2[j] - g[j] - 0.5 * hmd[j];
       }
     }
-    const double c = dd > 0.0 ? num / dd : 0.0;
+    const T c = dd > 0.0 ? num / dd : T(0.0);
     for (int i = 0; i < n_state; ++i) gbar[i] = g[i] + c * d[i];
     if (Kg) {
       // d gbar_i / d d_j = 1/2 Hess_ij(z_m) + d_i (dnum_j / |d|^2 - 2 c d_j / |d|^2) + c delta_ij
       for (int j = 0; j < n_state; ++j) {
-        const double dc = dd > 0.0 ? (dnum[j] - 2.0 * c * d[j]) / dd : 0.0;
+        const T dc = dd > 0.0 ? (dnum[j] - 2.0 * c * d[j]) / dd : 0.0;
         for (int i = 0; i < n_state; ++i) Kg[j * n_state + i] = 0.5 * hm[i][j] + d[i] * dc + (i == j ? c : 0.0);
       }
     }
     return 0;
   }
 
-  // Residual of Table V with (47): R = d - h Jmat gbar.
-  static int residual(const parameters& P, const double* z1, const double* d, double h, double* R) {
-    double gbar[n_state];
-    if (const int fault = discrete_gradient(P, z1, d, gbar, nullptr)) return fault;
+  // Residual of Table V with (47): R = d - h Jmat gbar. T = long double for the refinement.
+  template <class T = double>
+  static int residual(const parameters& P, const T* z1, const T* d, T h, T* R) {
+    T gbar[n_state];
+    if (const int fault = discrete_gradient<T>(P, z1, d, gbar, nullptr)) return fault;
     for (int i = 0; i < ndof; ++i) {
       R[i] = d[i] - h * gbar[ndof + i];
       R[ndof + i] = d[ndof + i] + h * gbar[i];

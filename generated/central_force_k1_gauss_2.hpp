@@ -78,23 +78,25 @@ struct scheme {
 
   // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.
   // Returns 1 if M(q) is not positive definite.
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double r = z[0];
-    const double t_0 = r * r;
-    const double m00_ = P.m;
-    const double m01_ = 0.0;
-    const double m11_ = P.m * t_0;
-    const double dV0_ = (P.m * P.mu) / t_0;
-    const double dV1_ = 0.0;
-    const double dM0_11_ = 2.0 * (P.m * r);
-    const double det_ = m00_ * m11_ - m01_ * m01_;
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T r = z[0];
+    const T t_0 = r * r;
+    const T m00_ = P.m;
+    const T m01_ = 0.0;
+    const T m11_ = P.m * t_0;
+    const T dV0_ = (P.m * P.mu) / t_0;
+    const T dV1_ = 0.0;
+    const T dM0_11_ = 2.0 * (P.m * r);
+    const T det_ = m00_ * m11_ - m01_ * m01_;
     if (!(m00_ > 0 && det_ > 0)) return 1;
-    const double r_ = 1 / det_;
-    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const double v0_ = i00_ * z[2] + i01_ * z[3];
-    const double v1_ = i01_ * z[2] + i11_ * z[3];
-    const double dMv0_0_ = 0.0;
-    const double dMv0_1_ = dM0_11_ * v1_;
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    const T dMv0_0_ = 0.0;
+    const T dMv0_1_ = dM0_11_ * v1_;
     g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
     g[1] = dV1_;
     g[2] = v0_;
@@ -105,31 +107,32 @@ struct scheme {
   // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),
   // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.
   // Returns 1 if M(q) is not positive definite.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {
-    const double r = z[0];
-    const double t_0 = r * r;
-    const double m00_ = P.m;
-    const double m01_ = 0.0;
-    const double m11_ = P.m * t_0;
-    const double dV0_ = (P.m * P.mu) / t_0;
-    const double dV1_ = 0.0;
-    const double dM0_11_ = 2.0 * (P.m * r);
-    const double d2V00_ = -(2.0 * ((P.m * P.mu) / (t_0 * r)));
-    const double d2M00_11_ = 2.0 * P.m;
-    const double det_ = m00_ * m11_ - m01_ * m01_;
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {
+    const T r = z[0];
+    const T t_0 = r * r;
+    const T m00_ = P.m;
+    const T m01_ = 0.0;
+    const T m11_ = P.m * t_0;
+    const T dV0_ = (P.m * P.mu) / t_0;
+    const T dV1_ = 0.0;
+    const T dM0_11_ = 2.0 * (P.m * r);
+    const T d2V00_ = -(2.0 * ((P.m * P.mu) / (t_0 * r)));
+    const T d2M00_11_ = 2.0 * P.m;
+    const T det_ = m00_ * m11_ - m01_ * m01_;
     if (!(m00_ > 0 && det_ > 0)) return 1;
-    const double r_ = 1 / det_;
-    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const double v0_ = i00_ * z[2] + i01_ * z[3];
-    const double v1_ = i01_ * z[2] + i11_ * z[3];
-    const double dMv0_0_ = 0.0;
-    const double dMv0_1_ = dM0_11_ * v1_;
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    const T dMv0_0_ = 0.0;
+    const T dMv0_1_ = dM0_11_ * v1_;
     g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
     g[1] = dV1_;
     g[2] = v0_;
     g[3] = v1_;
-    const double w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
-    const double w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
+    const T w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
+    const T w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
     hs[0] = d2V00_ - 0.5 * (v1_ * d2M00_11_ * v1_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
     hs[1] = -w0_0_;
     hs[2] = -w0_1_;

@@ -83,30 +83,32 @@ struct scheme {
 
   // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.
   // Returns 1 if M(q) is not positive definite.
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double t_0 = P.l * P.l;
-    const double t_1 = P.M * t_0;
-    const double t_2 = q1 - q2;
-    const double t_3 = P.M * t_0 * std::sin(t_2);
-    const double m00_ = 2.0 * t_1;
-    const double m01_ = P.M * t_0 * std::cos(t_2);
-    const double m11_ = t_1;
-    const double dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
-    const double dV1_ = P.M * P.g * P.l * std::sin(q2);
-    const double dM0_01_ = -t_3;
-    const double dM1_01_ = t_3;
-    const double det_ = m00_ * m11_ - m01_ * m01_;
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T t_0 = P.l * P.l;
+    const T t_1 = P.M * t_0;
+    const T t_2 = q1 - q2;
+    const T t_3 = P.M * t_0 * std::sin(t_2);
+    const T m00_ = 2.0 * t_1;
+    const T m01_ = P.M * t_0 * std::cos(t_2);
+    const T m11_ = t_1;
+    const T dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
+    const T dV1_ = P.M * P.g * P.l * std::sin(q2);
+    const T dM0_01_ = -t_3;
+    const T dM1_01_ = t_3;
+    const T det_ = m00_ * m11_ - m01_ * m01_;
     if (!(m00_ > 0 && det_ > 0)) return 1;
-    const double r_ = 1 / det_;
-    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const double v0_ = i00_ * z[2] + i01_ * z[3];
-    const double v1_ = i01_ * z[2] + i11_ * z[3];
-    const double dMv0_0_ = dM0_01_ * v1_;
-    const double dMv0_1_ = dM0_01_ * v0_;
-    const double dMv1_0_ = dM1_01_ * v1_;
-    const double dMv1_1_ = dM1_01_ * v0_;
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    const T dMv0_0_ = dM0_01_ * v1_;
+    const T dMv0_1_ = dM0_01_ * v0_;
+    const T dMv1_0_ = dM1_01_ * v1_;
+    const T dMv1_1_ = dM1_01_ * v0_;
     g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
     g[1] = dV1_ - 0.5 * (v0_ * dMv1_0_ + v1_ * dMv1_1_);
     g[2] = v0_;
@@ -117,48 +119,49 @@ struct scheme {
   // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),
   // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.
   // Returns 1 if M(q) is not positive definite.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double t_0 = P.l * P.l;
-    const double t_1 = P.M * t_0;
-    const double t_2 = q1 - q2;
-    const double t_3 = P.M * t_0 * std::cos(t_2);
-    const double t_4 = P.M * t_0 * std::sin(t_2);
-    const double t_5 = -t_3;
-    const double m00_ = 2.0 * t_1;
-    const double m01_ = t_3;
-    const double m11_ = t_1;
-    const double dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
-    const double dV1_ = P.M * P.g * P.l * std::sin(q2);
-    const double dM0_01_ = -t_4;
-    const double dM1_01_ = t_4;
-    const double d2V00_ = 2.0 * (P.M * P.g * P.l * std::cos(q1));
-    const double d2M00_01_ = t_5;
-    const double d2V01_ = 0.0;
-    const double d2M01_01_ = t_3;
-    const double d2V10_ = 0.0;
-    const double d2M10_01_ = t_3;
-    const double d2V11_ = P.M * P.g * P.l * std::cos(q2);
-    const double d2M11_01_ = t_5;
-    const double det_ = m00_ * m11_ - m01_ * m01_;
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T t_0 = P.l * P.l;
+    const T t_1 = P.M * t_0;
+    const T t_2 = q1 - q2;
+    const T t_3 = P.M * t_0 * std::cos(t_2);
+    const T t_4 = P.M * t_0 * std::sin(t_2);
+    const T t_5 = -t_3;
+    const T m00_ = 2.0 * t_1;
+    const T m01_ = t_3;
+    const T m11_ = t_1;
+    const T dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
+    const T dV1_ = P.M * P.g * P.l * std::sin(q2);
+    const T dM0_01_ = -t_4;
+    const T dM1_01_ = t_4;
+    const T d2V00_ = 2.0 * (P.M * P.g * P.l * std::cos(q1));
+    const T d2M00_01_ = t_5;
+    const T d2V01_ = 0.0;
+    const T d2M01_01_ = t_3;
+    const T d2V10_ = 0.0;
+    const T d2M10_01_ = t_3;
+    const T d2V11_ = P.M * P.g * P.l * std::cos(q2);
+    const T d2M11_01_ = t_5;
+    const T det_ = m00_ * m11_ - m01_ * m01_;
     if (!(m00_ > 0 && det_ > 0)) return 1;
-    const double r_ = 1 / det_;
-    const double i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const double v0_ = i00_ * z[2] + i01_ * z[3];
-    const double v1_ = i01_ * z[2] + i11_ * z[3];
-    const double dMv0_0_ = dM0_01_ * v1_;
-    const double dMv0_1_ = dM0_01_ * v0_;
-    const double dMv1_0_ = dM1_01_ * v1_;
-    const double dMv1_1_ = dM1_01_ * v0_;
+    const T r_ = 1 / det_;
+    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
+    const T v0_ = i00_ * z[2] + i01_ * z[3];
+    const T v1_ = i01_ * z[2] + i11_ * z[3];
+    const T dMv0_0_ = dM0_01_ * v1_;
+    const T dMv0_1_ = dM0_01_ * v0_;
+    const T dMv1_0_ = dM1_01_ * v1_;
+    const T dMv1_1_ = dM1_01_ * v0_;
     g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
     g[1] = dV1_ - 0.5 * (v0_ * dMv1_0_ + v1_ * dMv1_1_);
     g[2] = v0_;
     g[3] = v1_;
-    const double w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
-    const double w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
-    const double w1_0_ = i00_ * dMv1_0_ + i01_ * dMv1_1_;
-    const double w1_1_ = i01_ * dMv1_0_ + i11_ * dMv1_1_;
+    const T w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
+    const T w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
+    const T w1_0_ = i00_ * dMv1_0_ + i01_ * dMv1_1_;
+    const T w1_1_ = i01_ * dMv1_0_ + i11_ * dMv1_1_;
     hs[0] = d2V00_ - 0.5 * (v0_ * d2M00_01_ * v1_ + v1_ * d2M00_01_ * v0_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
     hs[1] = d2V01_ - 0.5 * (v0_ * d2M01_01_ * v1_ + v1_ * d2M01_01_ * v0_) + dMv0_0_ * w1_0_ + dMv0_1_ * w1_1_;
     hs[2] = -w0_0_;

@@ -130,24 +130,26 @@ struct scheme {
   }
 
   // grad H at z; returns 1 if M(q) is not positive definite.
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    using mat = Eigen::Matrix<double, ndof, ndof>;
-    using vec = Eigen::Matrix<double, ndof, 1>;
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double q3 = z[2];
-    const double q4 = z[3];
-    const double q5 = z[4];
-    const double q6 = z[5];
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    using mat = Eigen::Matrix<T, ndof, ndof>;
+    using vec = Eigen::Matrix<T, ndof, 1>;
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T q3 = z[2];
+    const T q4 = z[3];
+    const T q5 = z[4];
+    const T q6 = z[5];
     mat Mq;
-    const double t_0 = P.omega * P.omega;
-    const double t_1 = (1.0 / 2) * ((q1 - q2) * t_0);
-    const double t_2 = q2 - q3;
-    const double t_3 = 4.0 * ((t_2 * t_2) * t_2);
-    const double t_4 = (1.0 / 2) * ((q3 - q4) * t_0);
-    const double t_5 = q4 - q5;
-    const double t_6 = 4.0 * ((t_5 * t_5) * t_5);
-    const double t_7 = (1.0 / 2) * ((q5 - q6) * t_0);
+    const T t_0 = P.omega * P.omega;
+    const T t_1 = (1.0 / 2) * ((q1 - q2) * t_0);
+    const T t_2 = q2 - q3;
+    const T t_3 = 4.0 * ((t_2 * t_2) * t_2);
+    const T t_4 = (1.0 / 2) * ((q3 - q4) * t_0);
+    const T t_5 = q4 - q5;
+    const T t_6 = 4.0 * ((t_5 * t_5) * t_5);
+    const T t_7 = (1.0 / 2) * ((q5 - q6) * t_0);
     Mq(0, 0) = 1.0;
     Mq(0, 1) = 0.0;
     Mq(0, 2) = 0.0;

@@ -70,11 +70,13 @@ struct scheme {
   }
 
   // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double p1 = z[2];
-    const double p2 = z[3];
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T p1 = z[2];
+    const T p2 = z[3];
     g[0] = q1 + 2.0 * (q1 * q2);
     g[1] = q2 + q1 * q1 - q2 * q2;
     g[2] = p1;
@@ -83,13 +85,14 @@ struct scheme {
   }
 
   // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, [[maybe_unused]] double* hs) {
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double p1 = z[2];
-    const double p2 = z[3];
-    const double t_0 = 2.0 * q2;
-    const double t_1 = 2.0 * q1;
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, [[maybe_unused]] T* hs) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T p1 = z[2];
+    const T p2 = z[3];
+    const T t_0 = 2.0 * q2;
+    const T t_1 = 2.0 * q1;
     g[0] = q1 + 2.0 * (q1 * q2);
     g[1] = q2 + q1 * q1 - q2 * q2;
     g[2] = p1;

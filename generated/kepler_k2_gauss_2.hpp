@@ -70,13 +70,15 @@ struct scheme {
   }
 
   // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double p1 = z[2];
-    const double p2 = z[3];
-    const double t_0 = std::sqrt(q1 * q1 + q2 * q2);
-    const double t_1 = (t_0 * t_0) * t_0;
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T p1 = z[2];
+    const T p2 = z[3];
+    const T t_0 = std::sqrt(q1 * q1 + q2 * q2);
+    const T t_1 = (t_0 * t_0) * t_0;
     g[0] = (P.mu * q1) / t_1;
     g[1] = (P.mu * q2) / t_1;
     g[2] = p1;
@@ -85,19 +87,20 @@ struct scheme {
   }
 
   // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, [[maybe_unused]] double* hs) {
-    const double q1 = z[0];
-    const double q2 = z[1];
-    const double p1 = z[2];
-    const double p2 = z[3];
-    const double t_0 = q1 * q1;
-    const double t_1 = q2 * q2;
-    const double t_2 = std::sqrt(t_0 + t_1);
-    const double t_3 = t_2 * t_2;
-    const double t_4 = t_3 * t_2;
-    const double t_5 = P.mu / t_4;
-    const double t_6 = (t_3 * t_3) * t_2;
-    const double t_7 = -(3.0 * ((P.mu * q1 * q2) / t_6));
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, [[maybe_unused]] T* hs) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T p1 = z[2];
+    const T p2 = z[3];
+    const T t_0 = q1 * q1;
+    const T t_1 = q2 * q2;
+    const T t_2 = std::sqrt(t_0 + t_1);
+    const T t_3 = t_2 * t_2;
+    const T t_4 = t_3 * t_2;
+    const T t_5 = P.mu / t_4;
+    const T t_6 = (t_3 * t_3) * t_2;
+    const T t_7 = -(3.0 * ((P.mu * q1 * q2) / t_6));
     g[0] = (P.mu * q1) / t_4;
     g[1] = (P.mu * q2) / t_4;
     g[2] = p1;

@@ -16,6 +16,8 @@ struct scheme {
   static constexpr int n_state = 2;
   static constexpr int k = 1;
   static constexpr int n_unknowns = k * n_state;
+  // residual<long double> exists: the runtime refines the converged step with it (cg_stepper).
+  static constexpr bool extended_refinement = true;
   static constexpr int n_invariants = 0;
   static constexpr const char* model_name = "pendulum";
   static constexpr const char* quadrature_name = "exact";
@@ -64,19 +66,22 @@ struct scheme {
   }
 
   // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double q = z[0];
-    const double p = z[1];
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T q = z[0];
+    const T p = z[1];
     g[0] = P.g * P.l * P.m * std::sin(q);
     g[1] = p / (P.m * (P.l * P.l));
     return 0;
   }
 
   // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, [[maybe_unused]] double* hs) {
-    const double q = z[0];
-    const double p = z[1];
-    const double t_0 = P.l * P.l;
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, [[maybe_unused]] T* hs) {
+    const T q = z[0];
+    const T p = z[1];
+    const T t_0 = P.l * P.l;
     g[0] = P.g * P.l * P.m * std::sin(q);
     g[1] = p / (P.m * t_0);
     hs[0] = P.g * P.l * P.m * std::cos(q);
@@ -122,14 +127,16 @@ struct scheme {
   // (1 + |z_c|), the quotient (in long double) beyond. The switch depends on the step only, not
   // on rounded values of H, so Newton sees one smooth function on each side of it.
   // `slope` is the derivative of the value with respect to the end point (the exact tangent).
-  static void divided_difference(const parameters& P, const double* za, int c, double delta, double& value,
-                                 double& slope) {
+  // T = long double: the runtime's refinement of the converged step (cg_stepper); T = double
+  // is the Newton iteration, operation for operation.
+  template <class T = double>
+  static void divided_difference(const parameters& P, const T* za, int c, T delta, T& value, T& slope) {
     const int cc = hessian_index(c, c);
-    double g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
+    T g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
     value = 0.0;
     slope = 0.0;
     for (int l = 0; l < 8; ++l) {
-      double z[n_state] = {za[0], za[1]};
+      T z[n_state] = {za[0], za[1]};
       z[c] += guard_nodes[l] * delta;
       gradient_hessian(P, z, g, hs);
       value += guard_weights[l] * g[c];
@@ -140,16 +147,17 @@ struct scheme {
     // (eps_ld |H| / |delta|, eps_ld = 5.4e-20) stays far below one ulp of the force.
     long double la[n_state] = {za[0], za[1]}, lb[n_state] = {za[0], za[1]};
     lb[c] += delta;
-    double zb[n_state] = {za[0], za[1]};
+    T zb[n_state] = {za[0], za[1]};
     zb[c] += delta;
-    value = static_cast<double>((hamiltonian(P, lb) - hamiltonian(P, la)) / delta);
+    value = static_cast<T>((hamiltonian(P, lb) - hamiltonian(P, la)) / delta);
     gradient(P, zb, g);
     slope = (g[c] - value) / delta;
   }
 
-  // Residual (25)/(28): R = d - h Jmat (DD_q, DD_p).
-  static int residual(const parameters& P, const double* z1, const double* d, double h, double* R) {
-    double ddq, ddp, sq, sp;
+  // Residual (25)/(28): R = d - h Jmat (DD_q, DD_p). T = long double for the refinement.
+  template <class T = double>
+  static int residual(const parameters& P, const T* z1, const T* d, T h, T* R) {
+    T ddq, ddp, sq, sp;
     divided_difference(P, z1, 0, d[0], ddq, sq);
     divided_difference(P, z1, 1, d[1], ddp, sp);
     R[0] = d[0] - h * ddp;

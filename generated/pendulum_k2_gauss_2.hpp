@@ -66,19 +66,22 @@ struct scheme {
   }
 
   // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).
-  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {
-    const double q = z[0];
-    const double p = z[1];
+  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
+  template <class T = double>
+  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
+    const T q = z[0];
+    const T p = z[1];
     g[0] = P.g * P.l * P.m * std::sin(q);
     g[1] = p / (P.m * (P.l * P.l));
     return 0;
   }
 
   // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.
-  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, [[maybe_unused]] double* hs) {
-    const double q = z[0];
-    const double p = z[1];
-    const double t_0 = P.l * P.l;
+  template <class T = double>
+  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, [[maybe_unused]] T* hs) {
+    const T q = z[0];
+    const T p = z[1];
+    const T t_0 = P.l * P.l;
     g[0] = P.g * P.l * P.m * std::sin(q);
     g[1] = p / (P.m * t_0);
     hs[0] = P.g * P.l * P.m * std::cos(q);

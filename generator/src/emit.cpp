@@ -188,6 +188,9 @@ class header_writer {
          << "  static constexpr int n_state = " << 2 * n_ << ";\n"
          << "  static constexpr int k = " << s_.k << ";\n"
          << "  static constexpr int n_unknowns = k * " << (eliminated() ? "ndof" : "n_state") << ";\n";
+    if (!rule_based() && !eliminated())
+      out_ << "  // residual<long double> exists: the runtime refines the converged step with it (cg_stepper).\n"
+           << "  static constexpr bool extended_refinement = true;\n";
     if (rule_based()) out_ << "  static constexpr int n_quad = " << s_.rule.nodes.size() << ";\n";
     out_
          << "  static constexpr int n_invariants = " << src.invariants.size() << ";\n"
@@ -285,20 +288,22 @@ class header_writer {
   // Emits `target[i] = expr_i;` for a list of expressions with shared temporaries.
   std::string assign_block(const std::vector<ex>& exprs, const std::vector<std::string>& targets,
                            const std::string& indent, symbol_namer& names, cse_program& prog,
-                           std::vector<int>& handles) {
+                           std::vector<int>& handles, const std::string& type = "double") {
     for (const auto& e : exprs) handles.push_back(prog.add_output(e));
-    std::string temps = prog.temporaries(indent);
+    std::string temps = prog.temporaries(indent, type);
     std::string body;
     for (std::size_t i = 0; i < exprs.size(); ++i)
       body += indent + targets[i] + " = " + prog.output_code(handles[i]) + ";\n";
-    return names.declarations(indent) + temps + body;
+    return names.declarations(indent, "z", type) + temps + body;
   }
 
-  std::string simple_function(const std::vector<ex>& exprs, const std::vector<std::string>& targets) {
+  // type: the C++ scalar type of the temporaries ("T" inside the templates on the scalar).
+  std::string simple_function(const std::vector<ex>& exprs, const std::vector<std::string>& targets,
+                              const std::string& type = "double") {
     symbol_namer names(m_);
     cse_program prog(names.callback());
     std::vector<int> h;
-    return assign_block(exprs, targets, "    ", names, prog, h);
+    return assign_block(exprs, targets, "    ", names, prog, h, type);
   }
 
   void initial_state() {
@@ -349,9 +354,11 @@ class header_writer {
     pattern_decl(pat);
     std::vector<std::string> gt;
     for (int i = 0; i < 2 * n_; ++i) gt.push_back("g[" + std::to_string(i) + "]");
-    out_ << "  // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).\n";
-    out_ << "  static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {\n"
-         << simple_function(m_.grad, gt) << "    return 0;\n  }\n\n";
+    out_ << "  // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).\n"
+         << "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n";
+    out_ << "  template <class T = double>\n"
+         << "  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {\n"
+         << simple_function(m_.grad, gt, "T") << "    return 0;\n  }\n\n";
     std::vector<ex> all = m_.grad;
     std::vector<std::string> targets = gt;
     for (std::size_t e = 0; e < pat.size(); ++e) {
@@ -359,9 +366,10 @@ class header_writer {
       targets.push_back("hs[" + std::to_string(e) + "]");
     }
     out_ << "  // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.\n";
-    out_ << "  static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, "
-            "[[maybe_unused]] double* hs) {\n"
-         << simple_function(all, targets) << "    return 0;\n  }\n\n";
+    out_ << "  template <class T = double>\n"
+         << "  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, "
+            "[[maybe_unused]] T* hs) {\n"
+         << simple_function(all, targets, "T") << "    return 0;\n  }\n\n";
   }
 
   // Natural form: with M(q) v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v; second
@@ -390,7 +398,7 @@ class header_writer {
   // (reserved in model files), so they cannot clash with the model's names.
   void natural_function_small(const natural_structure& st, const std::vector<hessian_entry>& pat, int what) {
     const int n = n_;
-    const std::string T = what == 0 ? "T" : "double";
+    const std::string T = "T";
     auto idx = [](int a, int b) { return std::to_string(a) + std::to_string(b); };
     symbol_namer names(m_);
     cse_program prog(names.callback());
@@ -425,13 +433,15 @@ class header_writer {
     const std::string temps = prog.temporaries("    ", T);
     static const char* sig[] = {
         "template <class T = double>\n  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {",
-        "static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {",
-        "static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {"};
+        "template <class T = double>\n  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {",
+        "template <class T = double>\n"
+        "  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {"};
     static const char* doc[] = {
         "  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves\n"
         "  // the round-off guards of (26) and (47).\n",
         "  // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.\n"
-        "  // Returns 1 if M(q) is not positive definite.\n",
+        "  // Returns 1 if M(q) is not positive definite.\n"
+        "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n",
         "  // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),\n"
         "  // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.\n"
         "  // Returns 1 if M(q) is not positive definite.\n"};
@@ -482,7 +492,7 @@ class header_writer {
         std::vector<std::string> terms;
         for (int c = 0; c < n; ++c)
           if (!dM(i, r, c).empty()) terms.push_back(dM(i, r, c) + " * v" + std::to_string(c) + "_");
-        out_ << "    const double dMv" << i << "_" << r << "_ = " << (terms.empty() ? "0.0" : join(terms, " + ")) << ";\n";
+        out_ << "    const " << T << " dMv" << i << "_" << r << "_ = " << (terms.empty() ? "0.0" : join(terms, " + ")) << ";\n";
       }
     }
     for (int i = 0; i < n; ++i) {
@@ -499,7 +509,7 @@ class header_writer {
       for (int j = 0; j < n; ++j) {
         if (!st.dM_nonzero[j]) continue;
         for (int r = 0; r < n; ++r) {
-          out_ << "    const double w" << j << "_" << r << "_ = ";
+          out_ << "    const " << T << " w" << j << "_" << r << "_ = ";
           for (int c = 0; c < n; ++c) out_ << (c ? " + " : "") << inv(r, c) << " * dMv" << j << "_" << c << "_";
           out_ << ";\n";
         }
@@ -571,15 +581,16 @@ class header_writer {
     std::vector<int> handles;
     for (const auto& e : exprs) handles.push_back(prog.add_output(e));
     // The momenta are read from z directly; make sure q used in M etc. are declared.
-    const std::string temps = prog.temporaries("    ", what == 0 ? "T" : "double");
+    const std::string temps = prog.temporaries("    ", "T");
     const char* sig[] = {"template <class T = double>\n  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {",
-                         "static int gradient([[maybe_unused]] const parameters& P, const double* z, double* g) {",
-                         "static int gradient_hessian([[maybe_unused]] const parameters& P, const double* z, double* g, double* hs) {"};
+                         "template <class T = double>\n  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {",
+                         "template <class T = double>\n  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {"};
     const char* doc[] = {"  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves\n  // the round-off guards of (26) and (47).\n",
-                         "  // grad H at z; returns 1 if M(q) is not positive definite.\n",
+                         "  // grad H at z; returns 1 if M(q) is not positive definite.\n"
+                         "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n",
                          "  // grad H and the Hessian entries of hessian_pattern; returns 1 if M(q) is not positive definite.\n"};
     out_ << doc[what] << "  " << sig[what] << "\n";
-    const std::string type = what == 0 ? "T" : "double";
+    const std::string type = "T";
     out_ << "    using mat = Eigen::Matrix<" << type << ", ndof, ndof>;\n    using vec = Eigen::Matrix<" << type
          << ", ndof, 1>;\n";
     out_ << names.declarations("    ", "z", type);
@@ -812,14 +823,16 @@ class header_writer {
   // (1 + |z_c|), the quotient (in long double) beyond. The switch depends on the step only, not
   // on rounded values of H, so Newton sees one smooth function on each side of it.
   // `slope` is the derivative of the value with respect to the end point (the exact tangent).
-  static void divided_difference(const parameters& P, const double* za, int c, double delta, double& value,
-                                 double& slope) {
+  // T = long double: the runtime's refinement of the converged step (cg_stepper); T = double
+  // is the Newton iteration, operation for operation.
+  template <class T = double>
+  static void divided_difference(const parameters& P, const T* za, int c, T delta, T& value, T& slope) {
     const int cc = hessian_index(c, c);
-    double g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
+    T g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
     value = 0.0;
     slope = 0.0;
     for (int l = 0; l < 8; ++l) {
-      double z[n_state] = {za[0], za[1]};
+      T z[n_state] = {za[0], za[1]};
       z[c] += guard_nodes[l] * delta;
       gradient_hessian(P, z, g, hs);
       value += guard_weights[l] * g[c];
@@ -830,16 +843,17 @@ class header_writer {
     // (eps_ld |H| / |delta|, eps_ld = 5.4e-20) stays far below one ulp of the force.
     long double la[n_state] = {za[0], za[1]}, lb[n_state] = {za[0], za[1]};
     lb[c] += delta;
-    double zb[n_state] = {za[0], za[1]};
+    T zb[n_state] = {za[0], za[1]};
     zb[c] += delta;
-    value = static_cast<double>((hamiltonian(P, lb) - hamiltonian(P, la)) / delta);
+    value = static_cast<T>((hamiltonian(P, lb) - hamiltonian(P, la)) / delta);
     gradient(P, zb, g);
     slope = (g[c] - value) / delta;
   }
 
-  // Residual (25)/(28): R = d - h Jmat (DD_q, DD_p).
-  static int residual(const parameters& P, const double* z1, const double* d, double h, double* R) {
-    double ddq, ddp, sq, sp;
+  // Residual (25)/(28): R = d - h Jmat (DD_q, DD_p). T = long double for the refinement.
+  template <class T = double>
+  static int residual(const parameters& P, const T* z1, const T* d, T h, T* R) {
+    T ddq, ddp, sq, sp;
     divided_difference(P, z1, 0, d[0], ddq, sq);
     divided_difference(P, z1, 1, d[1], ddp, sp);
     R[0] = d[0] - h * ddp;
@@ -879,9 +893,12 @@ class header_writer {
   // depends on d only, so Newton sees one smooth function on each side.
   // At d = 0, gbar = grad H(z_m).
   // Kg (optional, column-major) is the exact derivative d gbar / d d of the rule as evaluated.
-  static int discrete_gradient(const parameters& P, const double* z1, const double* d, double* gbar, double* Kg) {
-    double zm[n_state], z2[n_state], g[n_state], hm[n_state][n_state] = {}, hs[n_hessian > 0 ? n_hessian : 1];
-    double dd = 0.0, gd = 0.0;
+  // T = long double: the runtime's refinement of the converged step (cg_stepper) evaluates the
+  // rule with a 64-bit mantissa; T = double is the Newton iteration, operation for operation.
+  template <class T = double>
+  static int discrete_gradient(const parameters& P, const T* z1, const T* d, T* gbar, T* Kg) {
+    T zm[n_state], z2[n_state], g[n_state], hm[n_state][n_state] = {}, hs[n_hessian > 0 ? n_hessian : 1];
+    T dd = 0.0, gd = 0.0;
     for (int i = 0; i < n_state; ++i) {
       zm[i] = z1[i] + 0.5 * d[i];
       z2[i] = z1[i] + d[i];
@@ -891,14 +908,14 @@ class header_writer {
     if (fault) return fault;
     if (Kg)
       for (int e = 0; e < n_hessian; ++e) hm[hessian_pattern[e][0]][hessian_pattern[e][1]] = hs[e];
-    double hmd[n_state];  // Hess H(z_m) d
+    T hmd[n_state];  // Hess H(z_m) d
     for (int j = 0; j < n_state; ++j) {
       gd += g[j] * d[j];
-      double s = 0.0;
+      T s = 0.0;
       for (int i = 0; i < n_state; ++i) s += hm[j][i] * d[i];
       hmd[j] = s;
     }
-    double num = 0.0, dnum[n_state] = {}, dmax = 0.0, zmax = 0.0;
+    T num = 0.0, dnum[n_state] = {}, dmax = 0.0, zmax = 0.0;
     for (int i = 0; i < n_state; ++i) {
       dmax = std::fmax(dmax, std::fabs(d[i]));
       zmax = std::fmax(zmax, std::fabs(z1[i]));
@@ -906,11 +923,11 @@ class header_writer {
     const bool small_step = dmax <= guard_fraction * (1.0 + zmax);
     if (dd > 0.0 && small_step) {
       for (int l = 0; l < 8; ++l) {
-        double zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
+        T zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
         for (int i = 0; i < n_state; ++i) zl[i] = z1[i] + guard_nodes[l] * d[i];
         const int fl = Kg ? gradient_hessian(P, zl, gl, hl) : gradient(P, zl, gl);
         if (fl) return fl;
-        const double w = guard_weights[l];
+        const T w = guard_weights[l];
         for (int i = 0; i < n_state; ++i) num += w * (gl[i] - g[i]) * d[i];
         if (Kg) {
           for (int j = 0; j < n_state; ++j) dnum[j] += w * (gl[j] - g[j]);
@@ -921,35 +938,37 @@ class header_writer {
       for (int j = 0; j < n_state; ++j) dnum[j] -= 0.5 * hmd[j];
     }
     if (!small_step) {
-      // H in long double: its rounding eps_ld |H| / |d| in c d stays far below eps |grad H|.
+      // H in long double: its rounding eps_ld |H| / |d| in c d stays far below eps |grad H|
+      // (for T = long double, gbar . d = H(z_2) - H(z_1) holds to the rounding of H itself).
       long double l1[n_state], l2[n_state];
       for (int i = 0; i < n_state; ++i) {
         l1[i] = z1[i];
         l2[i] = static_cast<long double>(z1[i]) + d[i];
       }
-      num = static_cast<double>(hamiltonian(P, l2) - hamiltonian(P, l1) - static_cast<long double>(gd));
+      num = static_cast<T>(hamiltonian(P, l2) - hamiltonian(P, l1) - static_cast<long double>(gd));
       if (Kg) {
-        double g2[n_state];
+        T g2[n_state];
         if (const int f2 = gradient(P, z2, g2)) return f2;
         for (int j = 0; j < n_state; ++j) dnum[j] = g2[j] - g[j] - 0.5 * hmd[j];
       }
     }
-    const double c = dd > 0.0 ? num / dd : 0.0;
+    const T c = dd > 0.0 ? num / dd : T(0.0);
     for (int i = 0; i < n_state; ++i) gbar[i] = g[i] + c * d[i];
     if (Kg) {
       // d gbar_i / d d_j = 1/2 Hess_ij(z_m) + d_i (dnum_j / |d|^2 - 2 c d_j / |d|^2) + c delta_ij
       for (int j = 0; j < n_state; ++j) {
-        const double dc = dd > 0.0 ? (dnum[j] - 2.0 * c * d[j]) / dd : 0.0;
+        const T dc = dd > 0.0 ? (dnum[j] - 2.0 * c * d[j]) / dd : 0.0;
         for (int i = 0; i < n_state; ++i) Kg[j * n_state + i] = 0.5 * hm[i][j] + d[i] * dc + (i == j ? c : 0.0);
       }
     }
     return 0;
   }
 
-  // Residual of Table V with (47): R = d - h Jmat gbar.
-  static int residual(const parameters& P, const double* z1, const double* d, double h, double* R) {
-    double gbar[n_state];
-    if (const int fault = discrete_gradient(P, z1, d, gbar, nullptr)) return fault;
+  // Residual of Table V with (47): R = d - h Jmat gbar. T = long double for the refinement.
+  template <class T = double>
+  static int residual(const parameters& P, const T* z1, const T* d, T h, T* R) {
+    T gbar[n_state];
+    if (const int fault = discrete_gradient<T>(P, z1, d, gbar, nullptr)) return fault;
     for (int i = 0; i < ndof; ++i) {
       R[i] = d[i] - h * gbar[ndof + i];
       R[ndof + i] = d[ndof + i] + h * gbar[i];
