@@ -4,8 +4,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <tfem/newton.hpp>
+#include <type_traits>
 
 namespace tfem {
+
+// Whether a scheme declares `extended_refinement = true`, i.e. has residual<long double>
+// (docs/generated-interface.md); decided at compile time, so other schemes pay nothing.
+template <class Scheme, class = void>
+struct has_extended_refinement : std::false_type {};
+template <class Scheme>
+struct has_extended_refinement<Scheme, std::void_t<decltype(Scheme::extended_refinement)>>
+    : std::bool_constant<Scheme::extended_refinement> {};
 
 template <class Scheme>
 class cg_stepper {
@@ -59,8 +68,9 @@ class cg_stepper {
     auto residual = [&](const unknowns_type& u, unknowns_type& R) {
       return Scheme::residual(parameters_, z1.data(), u.data(), h, R.data());
     };
+    Eigen::PartialPivLU<Eigen::Matrix<double, n_unknowns, n_unknowns>> lu;
     step_report report = newton_solve<n_unknowns>(
-        x, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_);
+        x, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_, lu);
     if (report.status != newton_status::converged) return report;
     if (Scheme::nodes_from_unknowns(parameters_, z1.data(), x.data(), h, dz.data()) != 0 || !dz.allFinite()) {
       report.status = newton_status::non_finite;
@@ -70,6 +80,19 @@ class cg_stepper {
 
     element_.col(0) = z1;
     for (int J = 1; J < n_nodes; ++J) element_.col(J) = z1 + d.template segment<n_state>((J - 1) * n_state);
+
+    if constexpr (has_extended_refinement<Scheme>::value) {
+      if (extended_) {
+        if (const auto status = refine_and_update(z, x, h, lu); status != newton_status::converged) {
+          report.status = status;
+          return report;
+        }
+        last_end_ = z;
+        last_h_ = h;
+        has_history_ = true;
+        return report;
+      }
+    }
 
     // z_{n+1} = z_n + d_{k+1} with Kahan compensation. Plain summation loses up to
     // eps * |z| per step, and over 1e5+ steps that drift shows up in H before the
@@ -107,11 +130,21 @@ class cg_stepper {
   // are only visible there: the double z itself cannot represent them.
   const state_type& compensation() const { return compensation_; }
 
-  // Plain summation instead (for studies of round-off, e.g. Brouwer's law).
+  // Plain summation instead (for studies of round-off, e.g. Brouwer's law). With the
+  // extended refinement on, the refined end value is then rounded to z and nothing is carried.
   void set_compensated_summation(bool on) {
     compensated_ = on;
     compensation_.setZero();
   }
+
+  // Extended-precision refinement of the converged step, for schemes that have it
+  // (has_extended_refinement; on by default). Off: the Newton solution in double and Kahan
+  // summation, as for the other schemes.
+  void set_extended_refinement(bool on) {
+    extended_ = on;
+    compensation_.setZero();
+  }
+  static constexpr bool supports_extended_refinement = has_extended_refinement<Scheme>::value;
 
   const parameters_type& parameters() const { return parameters_; }
   const newton_options& options() const { return options_; }
@@ -140,6 +173,35 @@ class cg_stepper {
     return 0;
   }
 
+  // Energy-conserving rules (26), (47): the double Newton solution d satisfies R(d) = 0 only up
+  // to the residual's own rounding, eps |d| per component, and H then moves by ~eps |grad H| |d|
+  // per step as a random walk (1.5e-13 after 1e5 steps of the chaotic double pendulum). Here
+  // R is evaluated in long double (64-bit mantissa) at the tracked state z_1 - compensation and
+  // d is corrected by Newton steps with the last double tangent (iterative refinement: each sweep
+  // gains the factor eps cond(K) ~ |K^-1 dK|, so the first already leaves only the long double
+  // rounding). The end value z_1 + d is formed in long double; z is its rounding and the
+  // compensation the rest, so z - compensation is the long double end value exactly.
+  template <class LU>
+  newton_status refine_and_update(state_type& z, const unknowns_type& x, double h, const LU& lu) {
+    static_assert(n_unknowns == n_state, "the refinement is for the full form with k = 1 ((26), (47))");
+    using lstate = Eigen::Matrix<long double, n_state, 1>;
+    const lstate z1 = z.template cast<long double>() - compensation_.template cast<long double>();
+    lstate d = x.template cast<long double>(), R;
+    for (int sweep = 0; sweep < refinement_sweeps; ++sweep) {
+      if (Scheme::template residual<long double>(parameters_, z1.data(), d.data(), h, R.data()) != 0)
+        return newton_status::singular_mass_matrix;
+      if (!R.allFinite()) return newton_status::non_finite;
+      const unknowns_type dx = lu.solve(R.template cast<double>());
+      if (!dx.allFinite()) return newton_status::non_finite;
+      d -= dx.template cast<long double>();
+    }
+    const lstate end = z1 + d;
+    z = end.template cast<double>();
+    if (compensated_) compensation_ = (z.template cast<long double>() - end).template cast<double>();
+    return newton_status::converged;
+  }
+  static constexpr int refinement_sweeps = 2;
+
   parameters_type parameters_;
   newton_options options_;
   element_type element_ = element_type::Zero();
@@ -148,6 +210,7 @@ class cg_stepper {
   double last_h_ = 0.0;
   bool has_history_ = false;
   bool compensated_ = true;
+  bool extended_ = true;
 };
 
 }  // namespace tfem

@@ -52,16 +52,17 @@ struct step_report {
 // Solves R(x) = 0 starting from x. residual_tangent(x, R, K) and residual(x, R) return 0
 // or a nonzero fault code of the generated scheme (1 = singular mass matrix).
 // state_norm = ||z_1||_inf sets the scales of both criteria (see newton_options).
-// On failure x holds the last iterate; the caller decides what to keep.
+// On failure x holds the last iterate; the caller decides what to keep. On success lu holds
+// the factorised last tangent (at the iterate before the last update), which the caller
+// may reuse for iterative refinement of x (cg_stepper).
 template <int N, class ResidualTangentFn, class ResidualFn>
 step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
                          ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
-                         const newton_options& options) {
+                         const newton_options& options, Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>& lu) {
   using vector = Eigen::Matrix<double, N, 1>;
   using matrix = Eigen::Matrix<double, N, N>;
   vector R, dx;
   matrix K;
-  Eigen::PartialPivLU<matrix> lu;
   step_report report;
   const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
   double tangent_norm = 1.0;  // ||K||_inf of the last tangent
@@ -94,6 +95,14 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
     }
   }
   return fail(newton_status::max_iterations);
+}
+
+template <int N, class ResidualTangentFn, class ResidualFn>
+step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
+                         ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
+                         const newton_options& options) {
+  Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu;
+  return newton_solve<N>(x, state_norm, residual_tangent, residual, options, lu);
 }
 
 }  // namespace tfem
