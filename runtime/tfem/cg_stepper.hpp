@@ -177,10 +177,12 @@ class cg_stepper {
   // to the residual's own rounding, eps |d| per component, and H then moves by ~eps |grad H| |d|
   // per step as a random walk (1.5e-13 after 1e5 steps of the chaotic double pendulum). Here
   // R is evaluated in long double (64-bit mantissa) at the tracked state z_1 - compensation and
-  // d is corrected by Newton steps with the last double tangent (iterative refinement: each sweep
-  // gains the factor eps cond(K) ~ |K^-1 dK|, so the first already leaves only the long double
-  // rounding). The end value z_1 + d is formed in long double; z is its rounding and the
-  // compensation the rest, so z - compensation is the long double end value exactly.
+  // d is corrected by a Newton step with the last double tangent (iterative refinement). The
+  // correction is ~eps |d|, and the stale tangent (one Newton update old, relative change
+  // <= increment_tol) leaves ~1e-10 of it: one sweep reaches the long double rounding, a second
+  // changed nothing measurable (1.7e-15 either way, double pendulum 1e5 steps) at +40% cost.
+  // The end value z_1 + d is formed in long double; z is its rounding and the compensation the
+  // rest (at most 11 bits, exact in double), so z - compensation is that end value exactly.
   template <class LU>
   newton_status refine_and_update(state_type& z, const unknowns_type& x, double h, const LU& lu) {
     static_assert(n_unknowns == n_state, "the refinement is for the full form with k = 1 ((26), (47))");
@@ -200,7 +202,7 @@ class cg_stepper {
     if (compensated_) compensation_ = (z.template cast<long double>() - end).template cast<double>();
     return newton_status::converged;
   }
-  static constexpr int refinement_sweeps = 2;
+  static constexpr int refinement_sweeps = 1;
 
   parameters_type parameters_;
   newton_options options_;
