@@ -7,6 +7,8 @@
 // grows large (a pendulum that spins), merely rounding the state to doubles moves H by up
 // to eps |z| |grad H|; that floor is added and said so, and the energy of the state the
 // stepper tracks (z minus its summation compensation, in long double) is checked as well.
+// The energy-conserving rules (26) and (47) are refined in long double by the stepper
+// (cg_stepper::set_extended_refinement); the runs without it are measured alongside.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,8 +55,9 @@ struct energy_run {
 };
 
 template <class S>
-energy_run run_energy(const std::vector<double>& steps) {
+energy_run run_energy(const std::vector<double>& steps, bool extended_refinement = true) {
   tfem::cg_stepper<S> st;
+  st.set_extended_refinement(extended_refinement);
   typename tfem::cg_stepper<S>::state_type z;
   const auto& P = st.parameters();
   S::initial_state(P, z.data());
@@ -138,27 +141,59 @@ TEST(EnergyConservation, DoublePendulumFig14DiscreteGradientVersusMidpointAndGau
 
 TEST(EnergyConservation, DoublePendulumDiscreteGradient1e5StepsAndRandomSteps) {
   using S = tfem_generated::double_pendulum_k1_discrete_gradient::scheme;
-  // Over 1e5 steps (t = 100) the double pendulum is chaotic and spins (|p| up to ~30): the
-  // residual's own rounding, eps |d| per component, moves H by ~eps |grad H| |d| per step,
-  // a random walk whose size depends on the trajectory's rounding history. Two builds of the
-  // same scheme (Eigen LLT vs closed-form 2x2 inverse of M) measured 2.9e-14 and 1.5e-13 for
-  // the tracked state. Asserted against 2e-13 here; the 1e-13 bound is met on the shorter
-  // runs (Fig. 14 scene) and on random steps up to 0.005 below.
+  // Over 1e5 steps (t = 100) the double pendulum is chaotic and spins (|p| up to ~30). Solved
+  // in double only, the residual's own rounding, eps |d| per component, moves H by
+  // ~eps |grad H| |d| per step, a random walk (measured 2.9e-14..1.5e-13 depending on the
+  // build). The stepper's long double refinement of (47) removes it; both are printed.
   const auto r = run_energy<S>(uniform(100000, 0.001));
-  ASSERT_TRUE(r.ok);
-  std::printf("  1e5 steps: max |H_n - H_0| = %.3e (tracked state %.3e, rounding floor %.3e)\n", r.max_dH,
-              r.max_dH_tracked, r.max_floor);
-  EXPECT_LE(r.max_dH_tracked, 2e-13);
-  EXPECT_LE(r.max_dH, 2e-13 + r.max_floor);
+  EXPECT_ENERGY_CONSERVED(r);
+  const auto plain = run_energy<S>(uniform(100000, 0.001), false);
+  ASSERT_TRUE(plain.ok);
+  std::printf("  1e5 steps, tracked max |H_n - H_0|: refined %.3e, without refinement %.3e\n", r.max_dH_tracked,
+              plain.max_dH_tracked);
   const auto q = run_energy<S>(random_steps(20000, 0.001, 0.005, 7));
   EXPECT_ENERGY_CONSERVED(q);
-  // With steps up to 0.02 the residual's own rounding, eps |d| per component, moves H by
-  // about eps |grad H| |d| per step; as a random walk over 2e4 steps that reaches ~1.5e-13,
-  // above the 1e-13 bound (measured 1.7e-13). Asserted against 1e-12 and reported as such.
+  // Steps up to 0.02: without the refinement this random walk reached 1.7e-13.
   const auto w = run_energy<S>(random_steps(20000, 0.001, 0.02, 7));
-  ASSERT_TRUE(w.ok);
-  std::printf("  steps in [0.001, 0.02]: tracked max |dH| = %.3e\n", w.max_dH_tracked);
-  EXPECT_LE(w.max_dH_tracked, 1e-12);
+  EXPECT_ENERGY_CONSERVED(w);
+  const auto w_plain = run_energy<S>(random_steps(20000, 0.001, 0.02, 7), false);
+  std::printf("  steps in [0.001, 0.02]: tracked max |dH| refined %.3e, without refinement %.3e\n", w.max_dH_tracked,
+              w_plain.max_dH_tracked);
+}
+
+// The refinement is what brings the energy error down: per step, the tracked state's H (in
+// long double) changes by the long double rounding only, against eps |grad H| |d| without.
+TEST(ExtendedRefinement, IsUsedAndPerStepEnergyChangeIsLongDoubleRoundOff) {
+  using S = tfem_generated::double_pendulum_k1_discrete_gradient::scheme;
+  static_assert(tfem::cg_stepper<S>::supports_extended_refinement, "(47) has residual<long double>");
+  static_assert(tfem::cg_stepper<tfem_generated::pendulum_k1_exact::scheme>::supports_extended_refinement,
+                "(26) has residual<long double>");
+  static_assert(!tfem::cg_stepper<tfem_generated::double_pendulum_k1_gauss_3::scheme>::supports_extended_refinement,
+                "standard rules do not");
+  auto max_step_change = [](bool on) {
+    tfem::cg_stepper<S> st;
+    st.set_extended_refinement(on);
+    tfem::cg_stepper<S>::state_type z;
+    S::initial_state(st.parameters(), z.data());
+    auto tracked_H = [&] {
+      long double zl[S::n_state];
+      for (int i = 0; i < S::n_state; ++i) zl[i] = static_cast<long double>(z[i]) - st.compensation()[i];
+      return S::hamiltonian(st.parameters(), zl);
+    };
+    long double H = tracked_H();
+    double worst = 0;
+    for (int n = 0; n < 2000; ++n) {
+      EXPECT_EQ(st.do_step(z, 0.01 * n, 0.01).status, tfem::newton_status::converged);
+      const long double Hn = tracked_H();
+      worst = std::fmax(worst, static_cast<double>(std::fabs(Hn - H)));
+      H = Hn;
+    }
+    return worst;
+  };
+  const double on = max_step_change(true), off = max_step_change(false);
+  std::printf("  max per-step |H_{n+1} - H_n| (h = 0.01, 2000 steps): refined %.3e, without %.3e\n", on, off);
+  EXPECT_LE(on, 1e-16);
+  EXPECT_GE(off, 10 * on) << "the refinement should be measurably better";
 }
 
 TEST(EnergyConservation, PolynomialHamiltoniansWithExactGauss) {
