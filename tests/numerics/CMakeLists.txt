@@ -5,7 +5,8 @@ tfem_add_stepper(pendulum_k1_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/pendulum
 # The full form of a scheme the generator would eliminate, to compare the two.
 tfem_add_stepper(fpu_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/fpu.toml K 2 QUADRATURE gauss:2 FORM full)
 
-add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp test_conservation.cpp)
+add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp test_conservation.cpp
+                             test_refinement.cpp)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 fpu_k2_gauss_2_full GTest::gtest_main)
 target_compile_options(test_numerics PRIVATE -Wall -Wextra)

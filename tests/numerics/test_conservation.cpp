@@ -161,41 +161,6 @@ TEST(EnergyConservation, DoublePendulumDiscreteGradient1e5StepsAndRandomSteps) {
               w_plain.max_dH_tracked);
 }
 
-// The refinement is what brings the energy error down: per step, the tracked state's H (in
-// long double) changes by the long double rounding only, against eps |grad H| |d| without.
-TEST(ExtendedRefinement, IsUsedAndPerStepEnergyChangeIsLongDoubleRoundOff) {
-  using S = tfem_generated::double_pendulum_k1_discrete_gradient::scheme;
-  static_assert(tfem::cg_stepper<S>::supports_extended_refinement, "(47) has residual<long double>");
-  static_assert(tfem::cg_stepper<tfem_generated::pendulum_k1_exact::scheme>::supports_extended_refinement,
-                "(26) has residual<long double>");
-  static_assert(!tfem::cg_stepper<tfem_generated::double_pendulum_k1_gauss_3::scheme>::supports_extended_refinement,
-                "standard rules do not");
-  auto max_step_change = [](bool on) {
-    tfem::cg_stepper<S> st;
-    st.set_extended_refinement(on);
-    tfem::cg_stepper<S>::state_type z;
-    S::initial_state(st.parameters(), z.data());
-    auto tracked_H = [&] {
-      long double zl[S::n_state];
-      for (int i = 0; i < S::n_state; ++i) zl[i] = static_cast<long double>(z[i]) - st.compensation()[i];
-      return S::hamiltonian(st.parameters(), zl);
-    };
-    long double H = tracked_H();
-    double worst = 0;
-    for (int n = 0; n < 2000; ++n) {
-      EXPECT_EQ(st.do_step(z, 0.01 * n, 0.01).status, tfem::newton_status::converged);
-      const long double Hn = tracked_H();
-      worst = std::fmax(worst, static_cast<double>(std::fabs(Hn - H)));
-      H = Hn;
-    }
-    return worst;
-  };
-  const double on = max_step_change(true), off = max_step_change(false);
-  std::printf("  max per-step |H_{n+1} - H_n| (h = 0.01, 2000 steps): refined %.3e, without %.3e\n", on, off);
-  EXPECT_LE(on, 1e-16);
-  EXPECT_GE(off, 10 * on) << "the refinement should be measurably better";
-}
-
 TEST(EnergyConservation, PolynomialHamiltoniansWithExactGauss) {
   const auto a = run_energy<tfem_generated::henon_heiles_k1_exact::scheme>(uniform(10000, 0.1));
   EXPECT_ENERGY_CONSERVED(a);
