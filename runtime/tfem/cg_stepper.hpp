@@ -78,20 +78,30 @@ class cg_stepper {
     }
     const auto& d = dz;
 
-    element_.col(0) = z1;
-    for (int J = 1; J < n_nodes; ++J) element_.col(J) = z1 + d.template segment<n_state>((J - 1) * n_state);
-
+    // Refined end value and its compensation, before anything is updated (on failure the
+    // stepper is left as it was).
+    [[maybe_unused]] bool refined = false;
+    [[maybe_unused]] state_type z_end, compensation_end;
     if constexpr (has_extended_refinement<Scheme>::value) {
       if (extended_) {
-        if (const auto status = refine_and_update(z, x, h, lu); status != newton_status::converged) {
+        if (const auto status = refine(z, x, h, lu, z_end, compensation_end); status != newton_status::converged) {
           report.status = status;
           return report;
         }
-        last_end_ = z;
-        last_h_ = h;
-        has_history_ = true;
-        return report;
+        refined = true;
       }
+    }
+
+    element_.col(0) = z1;
+    for (int J = 1; J < n_nodes; ++J) element_.col(J) = z1 + d.template segment<n_state>((J - 1) * n_state);
+
+    if (refined) {
+      z = z_end;
+      compensation_ = compensation_end;
+      last_end_ = z;
+      last_h_ = h;
+      has_history_ = true;
+      return report;
     }
 
     // z_{n+1} = z_n + d_{k+1} with Kahan compensation. Plain summation loses up to
@@ -184,7 +194,8 @@ class cg_stepper {
   // The end value z_1 + d is formed in long double; z is its rounding and the compensation the
   // rest (at most 11 bits, exact in double), so z - compensation is that end value exactly.
   template <class LU>
-  newton_status refine_and_update(state_type& z, const unknowns_type& x, double h, const LU& lu) {
+  newton_status refine(const state_type& z, const unknowns_type& x, double h, const LU& lu, state_type& z_end,
+                       state_type& compensation_end) const {
     static_assert(n_unknowns == n_state, "the refinement is for the full form with k = 1 ((26), (47))");
     using lstate = Eigen::Matrix<long double, n_state, 1>;
     const lstate z1 = z.template cast<long double>() - compensation_.template cast<long double>();
@@ -198,8 +209,9 @@ class cg_stepper {
       d -= dx.template cast<long double>();
     }
     const lstate end = z1 + d;
-    z = end.template cast<double>();
-    if (compensated_) compensation_ = (z.template cast<long double>() - end).template cast<double>();
+    z_end = end.template cast<double>();
+    if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
+    else compensation_end.setZero();
     return newton_status::converged;
   }
   static constexpr int refinement_sweeps = 1;
