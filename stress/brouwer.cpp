@@ -3,7 +3,9 @@
 // accumulated rounding. Rounding errors that are independent and unbiased add up like a
 // random walk, |H_n - H_0| ~ sqrt(n) (Brouwer 1937); a systematic part grows like n.
 // The state update z + d rounds at eps |z| per step, far above the rounding of d itself
-// (eps |d|, d = O(h)); Kahan compensation (cg_stepper's default) removes that part.
+// (eps |d|, d = O(h)); the compensation (cg_stepper's default) removes that part. For (26)
+// the stepper also refines d in long double, which removes the eps |d| part as well (with
+// set_compensated_summation(false) only the refined end value's rounding to z is left).
 // H is evaluated in long double at z - compensation(), the state the stepper actually
 // tracks, so that the evaluation itself (and the double z) adds no floor of its own.
 #include <cmath>
