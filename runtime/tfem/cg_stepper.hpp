@@ -190,7 +190,7 @@ class cg_stepper {
   // d is corrected by a Newton step with the last double tangent (iterative refinement). The
   // correction is ~eps |d|, and the stale tangent (one Newton update old, relative change
   // <= increment_tol) leaves ~1e-10 of it: one sweep reaches the long double rounding, a second
-  // changed nothing measurable (1.7e-15 either way, double pendulum 1e5 steps) at +40% cost.
+  // changed nothing measurable (1.7e-15 either way, double pendulum 1e5 steps) for +40% step time.
   // The end value z_1 + d is formed in long double; z is its rounding and the compensation the
   // rest (at most 11 bits, exact in double), so z - compensation is that end value exactly.
   template <class LU>
