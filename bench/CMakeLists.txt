@@ -60,6 +60,11 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     output_csv_plot.cpp output_summary.cpp)
   target_include_directories(tfem_bench PRIVATE ${SUNDIALS_CVODE_INCLUDE})
   target_link_libraries(tfem_bench PRIVATE ${wp_steppers} Boost::headers ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB})
+
+  # One leg of the generated / hand-written comparison per run, for callgrind
+  # (tools/profile-handwritten.sh).
+  add_executable(bench_handwritten_profile handwritten_profile.cpp)
+  target_link_libraries(bench_handwritten_profile PRIVATE wp_double_pendulum_k1_midpoint wp_double_pendulum_k2_gauss_2)
 else()
   message(STATUS "tfem_bench not built: needs libboost-dev and libsundials-dev (cvode, nvecserial)")
 endif()
