@@ -46,12 +46,9 @@ class hand_midpoint {
     }
     const newton_limits limits(z);
     dp_state R, f, dx;
-    Eigen::Matrix<double, 4, 4> K, J;
+    Eigen::Matrix<double, 4, 4> K;
     for (int it = 1; it <= hand_max_iterations; ++it) {
-      const dp_state zm = z + 0.5 * d;
-      problem_.rhs_jacobian(zm.data(), f.data(), J.data());
-      R = d - h * f;
-      K = Eigen::Matrix<double, 4, 4>::Identity() - (0.5 * h) * J;
+      residual_tangent(z, d, h, R, K);
       dx = K.partialPivLu().solve(R);
       d -= dx;
       if (dx.lpNorm<Eigen::Infinity>() <= limits.increment) {
@@ -68,6 +65,17 @@ class hand_midpoint {
     return -1;
   }
 
+  // One tangent evaluation of do_step: R = d - h f(z + d/2), K = I - h/2 J(z + d/2).
+  void residual_tangent(const dp_state& z, const dp_state& d, double h, dp_state& R,
+                        Eigen::Matrix<double, 4, 4>& K) const {
+    dp_state f;
+    Eigen::Matrix<double, 4, 4> J;
+    const dp_state zm = z + 0.5 * d;
+    problem_.rhs_jacobian(zm.data(), f.data(), J.data());
+    R = d - h * f;
+    K = Eigen::Matrix<double, 4, 4>::Identity() - (0.5 * h) * J;
+  }
+
  private:
   double_pendulum problem_;
   dp_state last_d_;
@@ -82,9 +90,6 @@ class hand_gauss2 {
  public:
   int do_step(dp_state& z, double h) {
     using vec8 = Eigen::Matrix<double, 8, 1>;
-    static const double r3 = std::sqrt(3.0);
-    static const double a[2][2] = {{0.25, 0.25 - r3 / 6}, {0.25 + r3 / 6, 0.25}};
-    static const double c[2] = {0.5 - r3 / 6, 0.5 + r3 / 6};
     vec8 Z;
     if (has_history_) {
       // The collocation polynomial of the last step through (0, z_prev), (c_i, Y_i),
@@ -109,28 +114,12 @@ class hand_gauss2 {
     const newton_limits limits(z);
     vec8 R, dx;
     Eigen::Matrix<double, 8, 8> K;
-    dp_state f[2];
-    Eigen::Matrix<double, 4, 4> J[2];
-    auto residual = [&](bool tangent) {
-      for (int j = 0; j < 2; ++j) {
-        const dp_state Y = z + Z.segment<4>(4 * j);
-        if (tangent)
-          problem_.rhs_jacobian(Y.data(), f[j].data(), J[j].data());
-        else
-          problem_.rhs(Y.data(), f[j].data());
-      }
-      for (int i = 0; i < 2; ++i) R.segment<4>(4 * i) = Z.segment<4>(4 * i) - h * (a[i][0] * f[0] + a[i][1] * f[1]);
-    };
     for (int it = 1; it <= hand_max_iterations; ++it) {
-      residual(true);
-      for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j)
-          K.block<4, 4>(4 * i, 4 * j) = -(h * a[i][j]) * J[j];
-      K.diagonal().array() += 1.0;
+      residual_tangent(z, Z, h, R, K);
       dx = K.partialPivLu().solve(R);
       Z -= dx;
       if (dx.lpNorm<Eigen::Infinity>() <= limits.increment) {
-        residual(false);
+        residual(z, Z, h, R);
         if (limits.residual_small(R, Z)) {
           last_z0_ = z, last_Z_ = Z, last_h_ = h, has_history_ = true;
           z += r3 * (Z.segment<4>(4) - Z.segment<4>(0));
@@ -140,6 +129,33 @@ class hand_gauss2 {
     }
     return -1;
   }
+
+  using vec8 = Eigen::Matrix<double, 8, 1>;
+  // R_i = Z_i - h sum_j a_ij f(z + Z_j) and its tangent, blocks delta_ij I - h a_ij J(z + Z_j).
+  void residual_tangent(const dp_state& z, const vec8& Z, double h, vec8& R, Eigen::Matrix<double, 8, 8>& K) const {
+    dp_state f[2];
+    Eigen::Matrix<double, 4, 4> J[2];
+    for (int j = 0; j < 2; ++j) {
+      const dp_state Y = z + Z.segment<4>(4 * j);
+      problem_.rhs_jacobian(Y.data(), f[j].data(), J[j].data());
+    }
+    for (int i = 0; i < 2; ++i) R.segment<4>(4 * i) = Z.segment<4>(4 * i) - h * (a[i][0] * f[0] + a[i][1] * f[1]);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) K.block<4, 4>(4 * i, 4 * j) = -(h * a[i][j]) * J[j];
+    K.diagonal().array() += 1.0;
+  }
+  void residual(const dp_state& z, const vec8& Z, double h, vec8& R) const {
+    dp_state f[2];
+    for (int j = 0; j < 2; ++j) {
+      const dp_state Y = z + Z.segment<4>(4 * j);
+      problem_.rhs(Y.data(), f[j].data());
+    }
+    for (int i = 0; i < 2; ++i) R.segment<4>(4 * i) = Z.segment<4>(4 * i) - h * (a[i][0] * f[0] + a[i][1] * f[1]);
+  }
+
+  static inline const double r3 = std::sqrt(3.0);
+  static inline const double a[2][2] = {{0.25, 0.25 - r3 / 6}, {0.25 + r3 / 6, 0.25}};
+  static inline const double c[2] = {0.5 - r3 / 6, 0.5 + r3 / 6};
 
  private:
   double_pendulum problem_;

@@ -80,7 +80,119 @@ double jacobian_check() {
   return worst;
 }
 
+// The generated code alone, without the runtime around it: one residual_tangent call of
+// the generated scheme against the hand-written evaluation (f, its Jacobian, the tangent
+// blocks) at the same points: the states of a hand-written run, unknowns from an explicit
+// Euler guess. The unknowns coincide: Gauss2's stage increments Z_i are the generated stage
+// increments; the midpoint's generated unknown is the stage increment d/2, whose residual
+// is R_d / 2 and whose tangent is the same matrix K. So K must agree to rounding.
+struct evaluation_leg {
+  double seconds = 0.0, checksum = 0.0;
+};
+
+// Keeps the compiler from dropping the parts of R and K that the checksum does not read
+// (the same trick as benchmark::DoNotOptimize, for GCC and Clang).
+inline void escape(const void* p) { asm volatile("" : : "g"(p) : "memory"); }
+
+template <class Hand>
+std::vector<dp_state> states_along(double h, long n) {
+  Hand stepper;
+  const auto z0 = double_pendulum{}.initial_state();
+  dp_state z(z0.data());
+  std::vector<dp_state> zs;
+  for (long i = 0; i < n; ++i) {
+    zs.push_back(z);
+    stepper.do_step(z, h);
+  }
+  return zs;
+}
+
+template <class Scheme, class Hand, int Stages>
+evaluation_row compare_evaluation(const char* name, const double (&c)[Stages], double d_scale, double h, long n,
+                                  const sweep_options& opt) {
+  constexpr int nu = 4 * Stages;
+  using vec = Eigen::Matrix<double, nu, 1>;
+  using mat = Eigen::Matrix<double, nu, nu>;
+  static_assert(Scheme::n_unknowns == nu, "same number of unknowns");
+  const auto zs = states_along<Hand>(h, n);
+  std::vector<vec> xs(zs.size());
+  const double_pendulum problem;
+  for (std::size_t s = 0; s < zs.size(); ++s) {
+    dp_state f;
+    problem.rhs(zs[s].data(), f.data());
+    for (int i = 0; i < Stages; ++i) xs[s].template segment<4>(4 * i) = (c[i] * h) * f;
+  }
+  const typename Scheme::parameters P;
+  const Hand hand;
+  evaluation_row row;
+  row.scheme = name;
+  row.calls = static_cast<long>(zs.size());
+  // Agreement first (outside the timing).
+  for (std::size_t s = 0; s < zs.size(); ++s) {
+    vec Rg, Rh, x = xs[s] * d_scale;
+    mat Kg, Kh;
+    Scheme::residual_tangent(P, zs[s].data(), x.data(), h, Rg.data(), Kg.data());
+    hand.residual_tangent(zs[s], xs[s], h, Rh, Kh);
+    row.max_K_difference = std::fmax(row.max_K_difference, (Kg - Kh).template lpNorm<Eigen::Infinity>());
+  }
+  evaluation_leg gen, hw;
+  gen.seconds = cpu_seconds_per_run(
+      [&] {
+        vec R;
+        mat K;
+        for (std::size_t s = 0; s < zs.size(); ++s) {
+          const vec x = xs[s] * d_scale;
+          Scheme::residual_tangent(P, zs[s].data(), x.data(), h, R.data(), K.data());
+          escape(R.data());
+          escape(K.data());
+          gen.checksum += K(0, 0) + R(0);
+        }
+      },
+      opt.repetitions, opt.min_seconds);
+  hw.seconds = cpu_seconds_per_run(
+      [&] {
+        vec R;
+        mat K;
+        for (std::size_t s = 0; s < zs.size(); ++s) {
+          const vec x = xs[s];
+          hand.residual_tangent(zs[s], x, h, R, K);
+          escape(R.data());
+          escape(K.data());
+          hw.checksum += K(0, 0) + R(0);
+        }
+      },
+      opt.repetitions, opt.min_seconds);
+  row.generated_ns_per_call = 1e9 * gen.seconds / double(row.calls);
+  row.hand_ns_per_call = 1e9 * hw.seconds / double(row.calls);
+  if (!(gen.checksum == gen.checksum && hw.checksum == hw.checksum)) row.max_K_difference = NAN;
+  return row;
+}
+
 }  // namespace
+
+std::vector<evaluation_row> compare_evaluations(const sweep_options& opt, const std::string& dir) {
+  const double h = 0.01;
+  const long n = 1500;
+  const double midpoint_c[1] = {1.0};
+  std::vector<evaluation_row> rows;
+  rows.push_back(compare_evaluation<tfem_generated::double_pendulum_k1_midpoint::scheme, hand_midpoint, 1>(
+      "midpoint (cG(1) midpoint)", midpoint_c, 0.5, h, n, opt));
+  rows.push_back(compare_evaluation<tfem_generated::double_pendulum_k2_gauss_2::scheme, hand_gauss2, 2>(
+      "Gauss-Legendre 2 (cG(2) gauss:2)", hand_gauss2::c, 1.0, h, n, opt));
+  std::ofstream csv(dir + "/handwritten_evaluation.csv");
+  csv << "scheme,calls,generated_ns_per_call,handwritten_ns_per_call,ratio,max_K_difference\n";
+  std::printf("\nthe generated code alone: one residual_tangent call against the hand-written evaluation, same points:\n");
+  for (const auto& r : rows) {
+    const double ratio = r.generated_ns_per_call / r.hand_ns_per_call;
+    char line[512];
+    std::snprintf(line, sizeof line, "\"%s\",%ld,%.1f,%.1f,%.3f,%.2e\n", r.scheme.c_str(), r.calls,
+                  r.generated_ns_per_call, r.hand_ns_per_call, ratio, r.max_K_difference);
+    csv << line;
+    std::printf("  %-34s generated %7.1f ns/call  hand-written %7.1f ns/call  ratio %.2f  max |K_gen - K_hand| = %.1e\n",
+                r.scheme.c_str(), r.generated_ns_per_call, r.hand_ns_per_call, ratio, r.max_K_difference);
+  }
+  return rows;
+}
 
 std::vector<handwritten_row> compare_handwritten(const sweep_options& opt, const std::string& dir) {
   const double h = 0.01;

@@ -20,4 +20,14 @@ struct handwritten_row {
 
 std::vector<handwritten_row> compare_handwritten(const sweep_options& opt, const std::string& dir);
 
+// The generated residual_tangent alone against the hand-written evaluation at the same
+// points (DIR/handwritten_evaluation.csv).
+struct evaluation_row {
+  std::string scheme;
+  long calls = 0;
+  double generated_ns_per_call = 0.0, hand_ns_per_call = 0.0;
+  double max_K_difference = 0.0;  // the two tangents at the same points
+};
+std::vector<evaluation_row> compare_evaluations(const sweep_options& opt, const std::string& dir);
+
 }  // namespace bench

@@ -102,7 +102,10 @@ int main(int argc, char** argv) {
   }
 
   std::vector<handwritten_row> hand;
-  if (only.empty() || only == "handwritten") hand = compare_handwritten(opt, dir);
+  if (only.empty() || only == "handwritten") {
+    hand = compare_handwritten(opt, dir);
+    compare_evaluations(opt, dir);
+  }
 
   if (only.empty()) write_summary(records, refs, hand, dir + "/summary.md");
   std::printf("\ntfem_bench: %.0f s CPU; results in %s\n", cpu_now() - start, dir.c_str());

@@ -1126,7 +1126,11 @@ class header_writer {
             const int idx = (m * ns + b) * nu + l * ns + row;
             const int hrow = row >= n_ ? row - n_ : row + n_;
             std::string rhs = (l == m && row == b) ? "1.0" : "";
-            const auto it = entry.find({hrow, b});
+            // Hess H is symmetric: reading entry (b, hrow) instead of (hrow, b) makes the reads
+            // for consecutive rows of a column contiguous (the pattern is row-major), which
+            // lets the compiler pair them into vector loads.
+            auto it = entry.find({b, hrow});
+            if (it == entry.end()) it = entry.find({hrow, b});
             if (it != entry.end() && !t.a[l][m].is_zero()) {
               const bool minus = row < n_;
               const std::string term = "ha[" + std::to_string(l) + "][" + std::to_string(m) + "] * hs[" +
