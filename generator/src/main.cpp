@@ -201,6 +201,9 @@ int main(int argc, char** argv) {
   run->add_option("--steps", steps_file, "file of step sizes, one per line, instead of --h (T = their sum)");
   run->add_option("--random-steps", random_steps, "HMIN:HMAX:SEED: random step sizes instead of --h (needs T)");
   run->add_flag("--quiet", quiet, "print only errors");
+  bool no_refinement = false;
+  run->add_flag("--no-refinement", no_refinement,
+                "exact (26) and discrete-gradient (47): skip the long-double refinement of each step");
   int halvings = 0;
   run->add_option("--retry-halvings", halvings,
                   "retry a failed element as two halves, up to N times nested (default 0: off; counted in summary.json)");
@@ -333,6 +336,7 @@ int main(int argc, char** argv) {
     if (run->count("--random-steps")) args.insert(args.end(), {"--random-steps", random_steps});
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
     if (halvings != 0) args.insert(args.end(), {"--retry-halvings", std::to_string(halvings)});
+    if (no_refinement) args.push_back("--no-refinement");
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());

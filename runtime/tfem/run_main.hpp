@@ -228,6 +228,10 @@ int run_main(int argc, char** argv) {
                  "retry a failed element as two halves, up to N times nested (default 0: a failure is an error)")
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary or progress output");
+  bool no_refinement = false;
+  app.add_flag("--no-refinement", no_refinement,
+               "(26) and (47) only: skip the long-double refinement of each step (faster; energy then "
+               "random-walks at the residual's rounding)");
   bool from_file = false, from_random = false;
   try {
     app.parse(argc, argv);
@@ -314,6 +318,7 @@ int run_main(int argc, char** argv) {
     typename cg_stepper<Scheme>::state_type z;
     Scheme::initial_state(parameters, z.data());
     cg_stepper<Scheme> stepper(parameters, options);
+    if (no_refinement) stepper.set_extended_refinement(false);
     energy_monitor<Scheme> energy(parameters);
     integrate_result result;
     double wall_seconds = 0;
@@ -341,6 +346,7 @@ int run_main(int argc, char** argv) {
         {"max_abs_dH", energy.max_abs_dH()}, {"e_H", energy.e_H()}};
     for (int i = 0; i < Scheme::n_invariants; ++i)
       summary[std::string("max_abs_d") + Scheme::invariant_names[i]] = energy.max_abs_dI()[i];
+    summary["extended_refinement"] = cg_stepper<Scheme>::supports_extended_refinement && !no_refinement;
     summary["h_min"] = h_min;
     summary["h_max"] = h_max;
     summary["steps_source"] = steps_source;
