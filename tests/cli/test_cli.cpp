@@ -61,9 +61,10 @@ TEST(Cli, SecondRunOfTheSameSchemeDoesNotCompileAndIsByteIdentical) {
 }
 
 // The long-double refinement of (26)/(47) is on by default, said in summary.json, and
-// --no-refinement switches it off: the same steps then drift further at the residual's
-// rounding (pendulum, 2e4 steps of h = 0.01 from the scene's start; measured 2.2e-16 and
-// 2.4e-15 here, asserted with a factor 2 margin each way).
+// --no-refinement switches it off. summary.json's max |H_n - H_0| is that of the stored
+// double state, whose own rounding eps |z| |grad H| is a floor for both (pendulum, 2e4
+// steps of h = 0.01: measured 3.0e-15 refined, 8.3e-15 without); that the refinement
+// removes the residual's rounding is shown on the tracked state in test_refinement.cpp.
 TEST(Cli, RefinementIsOnByDefaultAndNoRefinementSwitchesItOff) {
   const std::string on = work + "/refine_on", off = work + "/refine_off";
   const std::string cmd = tfem + " run models/pendulum.toml --k 1 --quadrature exact --h 0.01 --T 200 --quiet --out ";
