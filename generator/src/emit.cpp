@@ -1112,10 +1112,8 @@ class header_writer {
     for (int l = 0; l < n_quad; ++l)
       for (int m = 0; m < n_quad; ++m) ha[l][m] = h * a[l][m];
 )";
-    const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
+    const auto entry = hessian_positions();
     const int ns = 2 * n_, nq = static_cast<int>(s_.rule.nodes.size()), nu = nq * ns;
-    std::map<std::pair<int, int>, int> entry;
-    for (std::size_t e = 0; e < pat.size(); ++e) entry[{pat[e].row, pat[e].col}] = static_cast<int>(e);
     const rk_tableau t = tableau(s_);
     for (int m = 0; m < nq; ++m)
       for (int b = 0; b < ns; ++b)
@@ -1204,10 +1202,8 @@ class header_writer {
 )";
     // Row a of Hess H lands in row a + n (a < n, sign -h) or a - n (a >= n, sign +h) of K:
     // R_q = ... - h W g_p, R_p = ... + h W g_q.
-    const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
+    const auto entry = hessian_positions();
     const int ns = 2 * n_, nu = s_.k * ns;
-    std::map<std::pair<int, int>, int> entry;
-    for (std::size_t e = 0; e < pat.size(); ++e) entry[{pat[e].row, pat[e].col}] = static_cast<int>(e);
     for (int J = 0; J < s_.k; ++J)
       for (int b = 0; b < ns; ++b)
         for (int I = 0; I < s_.k; ++I)
@@ -1233,6 +1229,15 @@ class header_writer {
             out_ << "    K[" << idx << "] = " << (terms.empty() ? std::string("0.0") : join(terms, " ")) << ";\n";
           }
     out_ << "    return 0;\n  }\n\n";
+  }
+
+  // (row, column) of each structurally nonzero Hessian entry -> its position in hs[], the
+  // order of hessian_pattern; the unrolled tangents index hs[] through it.
+  std::map<std::pair<int, int>, int> hessian_positions() const {
+    const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
+    std::map<std::pair<int, int>, int> entry;
+    for (std::size_t e = 0; e < pat.size(); ++e) entry[{pat[e].row, pat[e].col}] = static_cast<int>(e);
+    return entry;
   }
 
   const derived_model& m_;
