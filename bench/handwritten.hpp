@@ -5,10 +5,16 @@
 // -- same predictor (the previous step's polynomial extrapolated), same two-part
 // convergence test (newton.hpp), same LU -- so that the time ratio measures the generated
 // code, not a different algorithm; the iteration counts are reported to confirm it.
+//
+// The linear solver is a template parameter: Eigen's PartialPivLU (eigen_lu, what a
+// hand-written Eigen implementation uses, and the baseline the issue asks for) or the
+// runtime's own tfem::fixed_size_lu (tfem_lu), which separates what the generated code and
+// the runtime around it cost from what the faster solver saves.
 #pragma once
 #include <Eigen/Dense>
 #include <cfloat>
 #include <cmath>
+#include <tfem/fixed_size_lu.hpp>
 
 #include "problems.hpp"
 
@@ -30,7 +36,25 @@ struct newton_limits {
 };
 constexpr int hand_max_iterations = 25;
 
+template <int N>
+struct eigen_lu {
+  Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu;
+  Eigen::Matrix<double, N, 1> solve(const Eigen::Matrix<double, N, N>& K, const Eigen::Matrix<double, N, 1>& R) {
+    lu.compute(K);
+    return lu.solve(R);
+  }
+};
+template <int N>
+struct tfem_lu {
+  tfem::fixed_size_lu<N> lu;
+  Eigen::Matrix<double, N, 1> solve(const Eigen::Matrix<double, N, N>& K, const Eigen::Matrix<double, N, 1>& R) {
+    lu.compute(K);  // a singular K shows as a non-converging Newton (the hand-written loop has no checks)
+    return lu.solve(R);
+  }
+};
+
 // z1 = z0 + d, d = h f(z0 + d / 2). Residual R = d - h f(z0 + d/2), tangent I - h/2 J.
+template <template <int> class Solver = eigen_lu>
 class hand_midpoint {
  public:
   // Returns the Newton iterations, or -1 if Newton failed (z unchanged).
@@ -49,7 +73,7 @@ class hand_midpoint {
     Eigen::Matrix<double, 4, 4> K;
     for (int it = 1; it <= hand_max_iterations; ++it) {
       residual_tangent(z, d, h, R, K);
-      dx = K.partialPivLu().solve(R);
+      dx = solver_.solve(K, R);
       d -= dx;
       if (dx.lpNorm<Eigen::Infinity>() <= limits.increment) {
         const dp_state zc = z + 0.5 * d;
@@ -78,6 +102,7 @@ class hand_midpoint {
 
  private:
   double_pendulum problem_;
+  Solver<4> solver_;
   dp_state last_d_;
   double last_h_ = 0.0;
   bool has_history_ = false;
@@ -86,6 +111,7 @@ class hand_midpoint {
 // Stages Y_i = z0 + Z_i, Z_i = h sum_j a_ij f(Y_j), c = 1/2 -+ sqrt(3)/6; the end value
 // z0 + sum_i e_i Z_i with e = b' A^-1 = (-sqrt 3, sqrt 3) needs no further f. Tangent
 // blocks delta_ij I - h a_ij J(Y_j).
+template <template <int> class Solver = eigen_lu>
 class hand_gauss2 {
  public:
   int do_step(dp_state& z, double h) {
@@ -116,7 +142,7 @@ class hand_gauss2 {
     Eigen::Matrix<double, 8, 8> K;
     for (int it = 1; it <= hand_max_iterations; ++it) {
       residual_tangent(z, Z, h, R, K);
-      dx = K.partialPivLu().solve(R);
+      dx = solver_.solve(K, R);
       Z -= dx;
       if (dx.lpNorm<Eigen::Infinity>() <= limits.increment) {
         residual(z, Z, h, R);
@@ -159,6 +185,7 @@ class hand_gauss2 {
 
  private:
   double_pendulum problem_;
+  Solver<8> solver_;
   dp_state last_z0_;
   Eigen::Matrix<double, 8, 1> last_Z_;
   double last_h_ = 0.0;

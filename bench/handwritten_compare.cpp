@@ -175,10 +175,10 @@ std::vector<evaluation_row> compare_evaluations(const sweep_options& opt, const 
   const long n = 1500;
   const double midpoint_c[1] = {1.0};
   std::vector<evaluation_row> rows;
-  rows.push_back(compare_evaluation<tfem_generated::double_pendulum_k1_midpoint::scheme, hand_midpoint, 1>(
+  rows.push_back(compare_evaluation<tfem_generated::double_pendulum_k1_midpoint::scheme, hand_midpoint<>, 1>(
       "midpoint (cG(1) midpoint)", midpoint_c, 0.5, h, n, opt));
-  rows.push_back(compare_evaluation<tfem_generated::double_pendulum_k2_gauss_2::scheme, hand_gauss2, 2>(
-      "Gauss-Legendre 2 (cG(2) gauss:2)", hand_gauss2::c, 1.0, h, n, opt));
+  rows.push_back(compare_evaluation<tfem_generated::double_pendulum_k2_gauss_2::scheme, hand_gauss2<>, 2>(
+      "Gauss-Legendre 2 (cG(2) gauss:2)", hand_gauss2<>::c, 1.0, h, n, opt));
   std::ofstream csv(dir + "/handwritten_evaluation.csv");
   csv << "scheme,calls,generated_ns_per_call,handwritten_ns_per_call,ratio,max_K_difference\n";
   std::printf("\nthe generated code alone: one residual_tangent call against the hand-written evaluation, same points:\n");
@@ -199,39 +199,44 @@ std::vector<handwritten_row> compare_handwritten(const sweep_options& opt, const
   const long n = 1500;  // T = 15, the paper's run
   std::printf("hand-written Jacobian vs central differences: max deviation %.2e\n", jacobian_check());
   std::vector<handwritten_row> rows;
-  auto add = [&](const char* scheme, const leg& gen, const leg& hand) {
+  auto add = [&](const char* scheme, const leg& gen, const leg& hand, const leg& hand_tfem_lu) {
     handwritten_row r;
     r.scheme = scheme;
     r.h = h;
     r.steps = n;
     r.generated_ns_per_step = 1e9 * gen.seconds / double(n);
     r.hand_ns_per_step = 1e9 * hand.seconds / double(n);
+    r.hand_tfem_lu_ns_per_step = 1e9 * hand_tfem_lu.seconds / double(n);
     r.generated_newton_per_step = double(gen.iterations) / double(n);
     r.hand_newton_per_step = double(hand.iterations) / double(n);
     r.end_state_difference = (gen.z_end - hand.z_end).lpNorm<Eigen::Infinity>();
-    r.ok = gen.ok && hand.ok;
+    r.end_state_difference = std::fmax(r.end_state_difference, (gen.z_end - hand_tfem_lu.z_end).lpNorm<Eigen::Infinity>());
+    r.ok = gen.ok && hand.ok && hand_tfem_lu.ok;
     rows.push_back(r);
   };
   add("midpoint (cG(1) midpoint)", run_generated<tfem_generated::double_pendulum_k1_midpoint::scheme>(h, n, opt),
-      run_hand<hand_midpoint>(h, n, opt));
+      run_hand<hand_midpoint<>>(h, n, opt), run_hand<hand_midpoint<tfem_lu>>(h, n, opt));
   add("Gauss-Legendre 2 (cG(2) gauss:2)", run_generated<tfem_generated::double_pendulum_k2_gauss_2::scheme>(h, n, opt),
-      run_hand<hand_gauss2>(h, n, opt));
+      run_hand<hand_gauss2<>>(h, n, opt), run_hand<hand_gauss2<tfem_lu>>(h, n, opt));
 
   std::ofstream csv(dir + "/handwritten.csv");
   csv << "scheme,h,steps,generated_ns_per_step,handwritten_ns_per_step,ratio,generated_newton_per_step,"
-         "handwritten_newton_per_step,end_state_difference\n";
+         "handwritten_newton_per_step,end_state_difference,handwritten_tfem_lu_ns_per_step,ratio_tfem_lu\n";
   std::printf("\ngenerated vs hand-written, double pendulum, h = %g, %ld steps:\n", h, n);
   for (const auto& r : rows) {
     const double ratio = r.generated_ns_per_step / r.hand_ns_per_step;
+    const double ratio_tfem_lu = r.generated_ns_per_step / r.hand_tfem_lu_ns_per_step;
     char line[512];
-    std::snprintf(line, sizeof line, "\"%s\",%g,%ld,%.1f,%.1f,%.3f,%.3f,%.3f,%.2e\n", r.scheme.c_str(), r.h, r.steps,
-                  r.generated_ns_per_step, r.hand_ns_per_step, ratio, r.generated_newton_per_step,
-                  r.hand_newton_per_step, r.end_state_difference);
+    std::snprintf(line, sizeof line, "\"%s\",%g,%ld,%.1f,%.1f,%.3f,%.3f,%.3f,%.2e,%.1f,%.3f\n", r.scheme.c_str(), r.h,
+                  r.steps, r.generated_ns_per_step, r.hand_ns_per_step, ratio, r.generated_newton_per_step,
+                  r.hand_newton_per_step, r.end_state_difference, r.hand_tfem_lu_ns_per_step, ratio_tfem_lu);
     csv << line;
     std::printf("  %-34s generated %7.1f ns/step (%.2f Newton/step)  hand-written %7.1f ns/step (%.2f)  ratio %.2f"
                 "  |z_gen - z_hand| = %.1e%s\n",
                 r.scheme.c_str(), r.generated_ns_per_step, r.generated_newton_per_step, r.hand_ns_per_step,
                 r.hand_newton_per_step, ratio, r.end_state_difference, r.ok ? "" : "  (a Newton solve FAILED)");
+    std::printf("  %-34s hand-written with tfem's fixed_size_lu %7.1f ns/step  ratio %.2f\n", "", r.hand_tfem_lu_ns_per_step,
+                ratio_tfem_lu);
   }
   return rows;
 }

@@ -13,6 +13,7 @@ struct handwritten_row {
   double h = 0.0;
   long steps = 0;
   double generated_ns_per_step = 0.0, hand_ns_per_step = 0.0;
+  double hand_tfem_lu_ns_per_step = 0.0;  // the hand-written loop with the runtime's LU
   double generated_newton_per_step = 0.0, hand_newton_per_step = 0.0;
   double end_state_difference = 0.0;
   bool ok = true;

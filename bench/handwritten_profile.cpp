@@ -2,7 +2,7 @@
 // process, 1500 steps of h = 0.01 of the double pendulum, for an instruction count that
 // does not depend on the machine's load:
 //   valgrind --tool=callgrind build/bench/bench_handwritten_profile gauss2-generated
-// (tools/profile-handwritten.sh runs all four legs and prints the ratios).
+// (tools/profile-handwritten.sh runs all six legs and prints the ratios).
 #include <cstdio>
 #include <cstring>
 #include <tfem/cg_stepper.hpp>
@@ -50,11 +50,13 @@ int main(int argc, char** argv) {
   const char* leg = argc > 1 ? argv[1] : "";
   long it = -2;
   if (!std::strcmp(leg, "midpoint-generated")) it = generated<tfem_generated::double_pendulum_k1_midpoint::scheme>();
-  if (!std::strcmp(leg, "midpoint-handwritten")) it = hand_written<bench::hand_midpoint>();
+  if (!std::strcmp(leg, "midpoint-handwritten")) it = hand_written<bench::hand_midpoint<>>();
+  if (!std::strcmp(leg, "midpoint-handwritten-tfem-lu")) it = hand_written<bench::hand_midpoint<bench::tfem_lu>>();
   if (!std::strcmp(leg, "gauss2-generated")) it = generated<tfem_generated::double_pendulum_k2_gauss_2::scheme>();
-  if (!std::strcmp(leg, "gauss2-handwritten")) it = hand_written<bench::hand_gauss2>();
+  if (!std::strcmp(leg, "gauss2-handwritten")) it = hand_written<bench::hand_gauss2<>>();
+  if (!std::strcmp(leg, "gauss2-handwritten-tfem-lu")) it = hand_written<bench::hand_gauss2<bench::tfem_lu>>();
   if (it == -2) {
-    std::fprintf(stderr, "usage: bench_handwritten_profile midpoint-generated|midpoint-handwritten|gauss2-generated|gauss2-handwritten\n");
+    std::fprintf(stderr, "usage: bench_handwritten_profile midpoint|gauss2 + -generated|-handwritten|-handwritten-tfem-lu\n");
     return 2;
   }
   if (it < 0) {

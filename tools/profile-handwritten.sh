@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Instructions executed (callgrind) by generated and hand-written steppers for the same
-# 1500 steps of the double pendulum: a machine-independent companion to the timing
+# 1500 steps of the double pendulum (h = 0.01): a machine-independent companion to the timing
 # ratio of `tfem bench --only handwritten`. Needs valgrind and a build with tools.
 #   bash tools/profile-handwritten.sh [build-dir]
 set -euo pipefail
@@ -12,8 +12,14 @@ count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$exe" "$1" 2>&1 |
     sed -n 's/.*Collected : \([0-9]*\).*/\1/p; s/.*I *refs: *\([0-9,]*\).*/\1/p' | tr -d , | tail -1
 }
+# Startup (the dynamic loader, about 0.15 M instructions) is counted in every leg alike.
+# "hand-written, tfem LU": the same hand-written loop with the runtime's fixed_size_lu
+# instead of Eigen's PartialPivLU, which leaves the generated code and the runtime's
+# checks as the only difference.
 for scheme in midpoint gauss2; do
   g=$(count "$scheme-generated")
   h=$(count "$scheme-handwritten")
-  awk -v s="$scheme" -v g="$g" -v h="$h" 'BEGIN { printf "%-9s generated %12d  hand-written %12d  instructions, ratio %.3f\n", s, g, h, g / h }'
+  t=$(count "$scheme-handwritten-tfem-lu")
+  awk -v s="$scheme" -v g="$g" -v h="$h" -v t="$t" 'BEGIN {
+    printf "%-9s generated %10d  hand-written %10d (ratio %.3f)  hand-written, tfem LU %10d (ratio %.3f)  instructions\n", s, g, h, g / h, t, g / t }'
 done

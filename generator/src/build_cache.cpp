@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -97,9 +98,14 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
   std::vector<std::string> flags = {"-std=c++17", "-O2", "-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR,
                                     "-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"};
   std::string content = header_text;
-  for (const auto* f : {"tfem/cg_stepper.hpp", "tfem/integrate.hpp", "tfem/newton.hpp", "tfem/observers.hpp",
-                        "tfem/run_main.hpp", "runner/runner.cpp"})
-    content += slurp(rt / f);
+  // Every runtime header (sorted, so the key does not depend on directory order) and the
+  // runner: a header added to runtime/tfem/ cannot be left out of the key by accident.
+  std::vector<fs::path> sources;
+  for (const auto& entry : fs::directory_iterator(rt / "tfem"))
+    if (entry.is_regular_file()) sources.push_back(entry.path());
+  std::sort(sources.begin(), sources.end());
+  sources.push_back(rt / "runner" / "runner.cpp");
+  for (const auto& f : sources) content += f.filename().string() + "\n" + slurp(f);
   std::string cmdline = cxx;
   for (const auto& f : flags) cmdline += " " + f;
   content += cmdline;

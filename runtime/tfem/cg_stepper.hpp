@@ -68,7 +68,7 @@ class cg_stepper {
     auto residual = [&](const unknowns_type& u, unknowns_type& R) {
       return Scheme::residual(parameters_, z1.data(), u.data(), h, R.data());
     };
-    Eigen::PartialPivLU<Eigen::Matrix<double, n_unknowns, n_unknowns>> lu;
+    fixed_size_lu<n_unknowns> lu;
     step_report report = newton_solve<n_unknowns>(
         x, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_, lu);
     if (report.status != newton_status::converged) return report;

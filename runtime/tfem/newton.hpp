@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <cfloat>
 #include <cmath>
+#include <tfem/fixed_size_lu.hpp>
 
 namespace tfem {
 
@@ -58,32 +59,35 @@ struct step_report {
 template <int N, class ResidualTangentFn, class ResidualFn>
 step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
                          ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
-                         const newton_options& options, Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>& lu) {
+                         const newton_options& options, fixed_size_lu<N>& lu) {
   using vector = Eigen::Matrix<double, N, 1>;
   using matrix = Eigen::Matrix<double, N, N>;
-  vector R, dx;
+  vector R = vector::Zero(), dx;
   matrix K;
   step_report report;
   const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
   double tangent_norm = 1.0;  // ||K||_inf of the last tangent, at the convergence test
 
-  auto fail = [&](newton_status s) { report.status = s; return report; };
+  // R is the last residual evaluated (zero before the first) on every path out, so its norm
+  // is taken there only.
+  auto fail = [&](newton_status s) {
+    report.status = s;
+    report.residual_norm = R.template lpNorm<Eigen::Infinity>();
+    return report;
+  };
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     report.iterations = iteration;
     if (residual_tangent(x, R, K) != 0) return fail(newton_status::singular_mass_matrix);
-    report.residual_norm = R.template lpNorm<Eigen::Infinity>();
-    if (!R.allFinite()) return fail(newton_status::non_finite);
 
-    // K is not scanned for NaN/Inf up front (N^2 tests per iteration, a tenth of a small
-    // step's cost): a non-finite entry reaches the pivots or dx, and only then is K looked at
-    // to tell a non-finite tangent from a singular one.
-    lu.compute(K);
-    const auto pivots = lu.matrixLU().diagonal();
-    for (int i = 0; i < N; ++i)
-      if (pivots(i) == 0.0 || !std::isfinite(pivots(i)))
-        return fail(K.allFinite() ? newton_status::singular_tangent : newton_status::non_finite);
+    // Neither R nor K is scanned for NaN/Inf up front (N + N^2 tests per iteration, as much
+    // as a fifth of a small step): a zero or non-finite pivot stops compute(), and any other
+    // non-finite entry of R or K reaches every component of dx through the substitutions
+    // (NaN * 0 = NaN), so one test of dx's sum catches them all; only then are R and K looked
+    // at, to tell a non-finite system from a singular one.
+    if (!lu.compute(K))
+      return fail(R.allFinite() && K.allFinite() ? newton_status::singular_tangent : newton_status::non_finite);
     dx.noalias() = lu.solve(R);
-    if (!dx.allFinite()) return fail(newton_status::non_finite);
+    if (!std::isfinite(dx.sum())) return fail(newton_status::non_finite);
     x -= dx;
     report.increment_norm = dx.template lpNorm<Eigen::Infinity>();
 
@@ -105,7 +109,7 @@ template <int N, class ResidualTangentFn, class ResidualFn>
 step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
                          ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
                          const newton_options& options) {
-  Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu;
+  fixed_size_lu<N> lu;
   return newton_solve<N>(x, state_norm, residual_tangent, residual, options, lu);
 }
 

@@ -2,7 +2,7 @@
 # Expects GTest to be found by the including project (find_package(GTest)).
 set(TFEM_MOCK_SCHEME_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/mock_pendulum_k1_midpoint.hpp)
 
-add_executable(test_runtime test_runtime.cpp)
+add_executable(test_runtime test_runtime.cpp test_fixed_size_lu.cpp)
 target_link_libraries(test_runtime PRIVATE tfem_runtime GTest::gtest_main)
 target_compile_options(test_runtime PRIVATE -Wall -Wextra)
 include(GoogleTest)

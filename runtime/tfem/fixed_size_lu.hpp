@@ -1,0 +1,106 @@
+// LU factorisation with partial pivoting for the small fixed-size Newton tangents of one
+// time element (N = k * n_state unknowns, 2..~40), unrolled at compile time.
+//
+// Why not Eigen::PartialPivLU: for fixed sizes it still runs its dynamic-size kernel
+// (an Eigen::Ref with run-time strides and loop bounds), which costs more than the
+// arithmetic does. Measured with callgrind on one factorisation and solve: 755
+// instructions for N = 4 and 2855 for N = 8 with PartialPivLU, 235 and 1150 here; on the
+// double pendulum that is about a third of a whole step (tools/profile-handwritten.sh).
+// The arithmetic is Eigen's own (same pivot choice, same order of operations: the
+// multipliers divided by the pivot, then a rank-one update of the trailing block, written
+// with Eigen's fixed-size block expressions), so the factors agree with PartialPivLU's
+// to the last bit in the cases checked (tests/runtime/test_fixed_size_lu.cpp).
+//
+// compute() reports a zero or non-finite pivot instead of dividing by it, so Newton
+// needs no separate scan of the tangent for singularity (newton.hpp).
+#pragma once
+#include <Eigen/Core>
+#include <cfloat>
+#include <cmath>
+#include <utility>
+
+namespace tfem {
+
+template <int N>
+class fixed_size_lu {
+  static_assert(N >= 1, "at least one unknown");
+
+ public:
+  using matrix_type = Eigen::Matrix<double, N, N>;
+  using vector_type = Eigen::Matrix<double, N, 1>;
+
+  // Factorises P K = L U. Returns false (and leaves the factors unusable) if a pivot, the
+  // largest remaining entry of its column, is zero or not finite: K is singular to working
+  // precision, or holds a NaN/Inf there. A NaN or Inf elsewhere in K does not stop compute,
+  // but reaches every component of a later solve (NaN * 0 is NaN), where Newton tests it.
+  bool compute(const matrix_type& K) {
+    lu_ = K;
+    return eliminate<0>();
+  }
+
+  // x = K^-1 b with the factors of the last successful compute().
+  vector_type solve(const vector_type& b) const {
+    vector_type x = b;
+    for (int j = 0; j < N; ++j)
+      if (row_of_pivot_[j] != j) std::swap(x(j), x(row_of_pivot_[j]));
+    forward<1>(x);
+    backward<N - 1>(x);
+    return x;
+  }
+
+  // L (unit diagonal, below) and U (on and above the diagonal) in one matrix, as Eigen's.
+  const matrix_type& matrixLU() const { return lu_; }
+
+ private:
+  // Column j: choose the pivot (first largest |entry| on or below the diagonal, as Eigen),
+  // swap it up, scale the multipliers, update the trailing block. j is a template
+  // parameter so every block below has a compile-time size.
+  template <int j>
+  bool eliminate() {
+    if constexpr (j == N) {
+      return true;
+    } else {
+      constexpr int rest = N - j - 1;
+      int pivot_row = j;
+      double largest = std::fabs(lu_(j, j));
+      for (int i = j + 1; i < N; ++i) {
+        const double a = std::fabs(lu_(i, j));
+        if (a > largest) largest = a, pivot_row = i;
+      }
+      row_of_pivot_[j] = pivot_row;
+      if (!(largest > 0.0 && largest <= DBL_MAX)) return false;  // zero, NaN or Inf
+      if (pivot_row != j) lu_.row(j).swap(lu_.row(pivot_row));
+      if constexpr (rest > 0) {
+        lu_.col(j).template tail<rest>() /= lu_(j, j);
+        lu_.template bottomRightCorner<rest, rest>().noalias() -=
+            lu_.col(j).template tail<rest>() * lu_.row(j).template tail<rest>();
+      }
+      return eliminate<j + 1>();
+    }
+  }
+
+  // L y = P b (unit diagonal), row by row.
+  template <int i>
+  void forward(vector_type& x) const {
+    if constexpr (i < N) {
+      x(i) -= lu_.row(i).template head<i>().dot(x.template head<i>());
+      forward<i + 1>(x);
+    }
+  }
+
+  // U x = y, from the last row up.
+  template <int i>
+  void backward(vector_type& x) const {
+    if constexpr (i >= 0) {
+      constexpr int rest = N - i - 1;
+      if constexpr (rest > 0) x(i) -= lu_.row(i).template tail<rest>().dot(x.template tail<rest>());
+      x(i) /= lu_(i, i);
+      backward<i - 1>(x);
+    }
+  }
+
+  matrix_type lu_ = matrix_type::Zero();
+  int row_of_pivot_[N] = {};
+};
+
+}  // namespace tfem
