@@ -135,7 +135,9 @@ struct scheme {
     g[3] = v1_;
     const T w0_0_ = i00_ * dMv0_0_ + i01_ * dMv0_1_;
     const T w0_1_ = i01_ * dMv0_0_ + i11_ * dMv0_1_;
-    hs[0] = d2V00_ - 0.5 * (v1_ * d2M00_11_ * v1_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
+    const T vv11_ = v1_ * v1_;
+    const T hqq00_ = d2V00_ - 0.5 * (d2M00_11_ * vv11_) + dMv0_0_ * w0_0_ + dMv0_1_ * w0_1_;
+    hs[0] = hqq00_;
     hs[1] = -w0_0_;
     hs[2] = -w0_1_;
     hs[3] = -w0_0_;

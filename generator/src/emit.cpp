@@ -452,8 +452,9 @@ class header_writer {
     if (what == 2)
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-          if (!st.qq_nonzero[i][j]) continue;
-          add(m_.d2V[i][j], "d2V" + idx(i, j) + "_");
+          // Only the upper triangle (the Hessian is symmetric, see below) and no zero d2V.
+          if (!st.qq_nonzero[i][j] || j < i) continue;
+          if (!m_.d2V[i][j].is_zero()) add(m_.d2V[i][j], "d2V" + idx(i, j) + "_");
           for (int r = 0; r < n; ++r)
             for (int c = r; c < n; ++c)
               if (!m_.d2M[i][j][r][c].is_zero())
@@ -546,24 +547,52 @@ class header_writer {
         }
       }
       auto d2M = [&](int i, int j, int r, int c) {
-        const int a = std::min(r, c), b = std::max(r, c);
-        return m_.d2M[i][j][a][b].is_zero() ? std::string() : "d2M" + idx(i, j) + "_" + idx(a, b) + "_";
+        return m_.d2M[i][j][r][c].is_zero() ? std::string() : "d2M" + idx(i, j) + "_" + idx(r, c) + "_";
       };
+      // v' d2M_ij v over the symmetric d2M_ij: diagonal terms once, off-diagonal ones doubled,
+      // so -1/2 v' d2M_ij v = -1/2 sum_r d2M_rr v_r^2 - sum_{r<c} d2M_rc v_r v_c, with the
+      // products v_r v_c formed once for all entries.
+      std::vector<std::vector<bool>> vv_used(n, std::vector<bool>(n, false));
+      std::vector<std::string> hq(static_cast<std::size_t>(n * n));
+      for (const auto& h : pat) {
+        const int a = h.row, b = h.col;
+        if (a >= n || b >= n || b < a) continue;
+        std::vector<std::string> terms;  // each with its sign
+        if (!m_.d2V[a][b].is_zero()) terms.push_back("d2V" + idx(a, b) + "_");
+        std::vector<std::string> diag, off;
+        for (int r = 0; r < n; ++r)
+          for (int c = r; c < n; ++c) {
+            if (d2M(a, b, r, c).empty()) continue;
+            vv_used[r][c] = true;
+            (r == c ? diag : off).push_back(d2M(a, b, r, c) + " * vv" + idx(r, c) + "_");
+          }
+        if (!diag.empty()) terms.push_back("- 0.5 * (" + join(diag, " + ") + ")");
+        for (const auto& t : off) terms.push_back("- " + t);
+        if (st.dM_nonzero[a] && st.dM_nonzero[b])
+          for (int r = 0; r < n; ++r)
+            terms.push_back("+ dMv" + std::to_string(a) + "_" + std::to_string(r) + "_ * w" + std::to_string(b) + "_" +
+                            std::to_string(r) + "_");
+        std::string v;
+        for (const auto& t : terms) {
+          if (v.empty()) v = t[0] == '+' ? t.substr(2) : t[0] == '-' ? "-" + t.substr(2) : t;
+          else v += " " + t;
+        }
+        hq[static_cast<std::size_t>(a * n + b)] = v.empty() ? "0.0" : v;
+      }
+      for (int r = 0; r < n; ++r)
+        for (int c = r; c < n; ++c)
+          if (vv_used[r][c])
+            out_ << "    const " << T << " vv" << idx(r, c) << "_ = v" << r << "_ * v" << c << "_;\n";
+      // H_qq once per pair: the lower triangle is the upper one (exactly symmetric).
+      for (int a = 0; a < n; ++a)
+        for (int b = a; b < n; ++b)
+          if (!hq[static_cast<std::size_t>(a * n + b)].empty())
+            out_ << "    const " << T << " hqq" << idx(a, b) << "_ = " << hq[static_cast<std::size_t>(a * n + b)] << ";\n";
       for (std::size_t e = 0; e < pat.size(); ++e) {
         const int a = pat[e].row, b = pat[e].col;
         std::string v;
         if (a < n && b < n) {
-          v = "d2V" + idx(a, b) + "_";
-          std::vector<std::string> quad;
-          for (int r = 0; r < n; ++r)
-            for (int c = 0; c < n; ++c)
-              if (!d2M(a, b, r, c).empty())
-                quad.push_back("v" + std::to_string(r) + "_ * " + d2M(a, b, r, c) + " * v" + std::to_string(c) + "_");
-          if (!quad.empty()) v += " - 0.5 * (" + join(quad, " + ") + ")";
-          if (st.dM_nonzero[a] && st.dM_nonzero[b])
-            for (int r = 0; r < n; ++r)
-              v += " + dMv" + std::to_string(a) + "_" + std::to_string(r) + "_ * w" + std::to_string(b) + "_" +
-                   std::to_string(r) + "_";
+          v = "hqq" + idx(std::min(a, b), std::max(a, b)) + "_";
         } else if (a >= n && b >= n) {
           v = inv(a - n, b - n);
         } else if (a >= n) {
