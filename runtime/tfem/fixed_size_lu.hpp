@@ -1,15 +1,16 @@
 // LU factorisation with partial pivoting for the small fixed-size Newton tangents of one
-// time element (N = k * n_state unknowns, 2..~40), unrolled at compile time.
+// time element (N = k * n_state unknowns), unrolled at compile time up to N = 16.
 //
 // Why not Eigen::PartialPivLU: for fixed sizes it still runs its dynamic-size kernel
 // (an Eigen::Ref with run-time strides and loop bounds), which costs more than the
 // arithmetic does. Measured with callgrind on one factorisation and solve: 755
 // instructions for N = 4 and 2855 for N = 8 with PartialPivLU, 235 and 1150 here; on the
 // double pendulum that is about a third of a whole step (tools/profile-handwritten.sh).
-// The arithmetic is Eigen's own (same pivot choice, same order of operations: the
-// multipliers divided by the pivot, then a rank-one update of the trailing block, written
-// with Eigen's fixed-size block expressions), so the factors agree with PartialPivLU's
-// to the last bit in the cases checked (tests/runtime/test_fixed_size_lu.cpp).
+// The arithmetic is Eigen's own unblocked algorithm (same pivot choice, same order of
+// operations: the multipliers divided by the pivot, then a rank-one update of the trailing
+// block, written with Eigen's fixed-size block expressions), so up to N = 16, where Eigen
+// also factorises unblocked, the factors are bit-identical to PartialPivLU's
+// (tests/runtime/test_fixed_size_lu.cpp). Above 16 the same operations run as loops.
 //
 // compute() reports a zero or non-finite pivot instead of dividing by it, so Newton
 // needs no separate scan of the tangent for singularity (newton.hpp).
@@ -35,7 +36,13 @@ class fixed_size_lu {
   // but reaches every component of a later solve (NaN * 0 is NaN), where Newton tests it.
   bool compute(const matrix_type& K) {
     lu_ = K;
-    return eliminate<0>();
+    if constexpr (N <= unroll_limit) {
+      return eliminate<0>();
+    } else {
+      for (int j = 0; j < N; ++j)
+        if (!eliminate_column(j)) return false;
+      return true;
+    }
   }
 
   // x = K^-1 b with the factors of the last successful compute().
@@ -43,8 +50,16 @@ class fixed_size_lu {
     vector_type x = b;
     for (int j = 0; j < N; ++j)
       if (row_of_pivot_[j] != j) std::swap(x(j), x(row_of_pivot_[j]));
-    forward<1>(x);
-    backward<N - 1>(x);
+    if constexpr (N <= unroll_limit) {
+      forward<1>(x);
+      backward<N - 1>(x);
+    } else {
+      for (int i = 1; i < N; ++i) x(i) -= lu_.row(i).head(i).dot(x.head(i));
+      for (int i = N - 1; i >= 0; --i) {
+        if (i < N - 1) x(i) -= lu_.row(i).tail(N - i - 1).dot(x.tail(N - i - 1));
+        x(i) /= lu_(i, i);
+      }
+    }
     return x;
   }
 
@@ -52,6 +67,30 @@ class fixed_size_lu {
   const matrix_type& matrixLU() const { return lu_; }
 
  private:
+  // Above this size the elimination runs as loops with run-time bounds: unrolling buys
+  // little once the arithmetic dominates, and the compile time grows fast (N = 60, the
+  // solar system with k = 2, took three times as long to compile unrolled).
+  static constexpr int unroll_limit = 16;
+
+  // Loop form of eliminate<j>, the same operations.
+  bool eliminate_column(int j) {
+    int pivot_row = j;
+    double largest = std::fabs(lu_(j, j));
+    for (int i = j + 1; i < N; ++i) {
+      const double a = std::fabs(lu_(i, j));
+      if (a > largest) largest = a, pivot_row = i;
+    }
+    row_of_pivot_[j] = pivot_row;
+    if (!(largest > 0.0 && largest <= DBL_MAX)) return false;
+    if (pivot_row != j) lu_.row(j).swap(lu_.row(pivot_row));
+    const int rest = N - j - 1;
+    if (rest > 0) {
+      lu_.col(j).tail(rest) /= lu_(j, j);
+      lu_.bottomRightCorner(rest, rest).noalias() -= lu_.col(j).tail(rest) * lu_.row(j).tail(rest);
+    }
+    return true;
+  }
+
   // Column j: choose the pivot (first largest |entry| on or below the diagonal, as Eigen),
   // swap it up, scale the multipliers, update the trailing block. j is a template
   // parameter so every block below has a compile-time size.

@@ -57,6 +57,8 @@ TEST(FixedSizeLu, SameFactorsAsEigenPartialPivLu) {
   expect_same_as_eigen<4>(4, 200);
   expect_same_as_eigen<8>(8, 200);
   expect_same_as_eigen<12>(12, 50);
+  expect_same_as_eigen<16>(16, 50);  // the largest unrolled size
+  expect_same_as_eigen<17>(17, 50);  // the smallest with loops
   expect_same_as_eigen<30>(30, 20);
 }
 
@@ -120,6 +122,7 @@ TEST(FixedSizeLu, NonFiniteEntriesNeverGiveAFiniteSolution) {
   expect_non_finite_is_caught<1>();
   expect_non_finite_is_caught<4>();
   expect_non_finite_is_caught<8>();
+  expect_non_finite_is_caught<20>();
 }
 
 TEST(NewtonSolve, ClassifiesSingularAndNonFiniteTangents) {
