@@ -24,8 +24,17 @@ struct leg {
   bool ok = true;
 };
 
+// The step size as a run-time value the optimiser cannot see through: with h a known
+// constant GCC specialises the hand-written loop for it (a constprop clone, 2-5% fewer
+// instructions measured), which no user's program gets. Applied to every leg alike.
+inline double opaque(double x) {
+  asm volatile("" : "+x"(x));
+  return x;
+}
+
 template <class Scheme>
-leg run_generated(double h, long n, const sweep_options& opt) {
+leg run_generated(double h_known, long n, const sweep_options& opt) {
+  const double h = opaque(h_known);
   leg out;
   auto once = [&] {
     tfem::cg_stepper<Scheme> stepper;
@@ -44,7 +53,8 @@ leg run_generated(double h, long n, const sweep_options& opt) {
 }
 
 template <class Hand>
-leg run_hand(double h, long n, const sweep_options& opt) {
+leg run_hand(double h_known, long n, const sweep_options& opt) {
+  const double h = opaque(h_known);
   leg out;
   auto once = [&] {
     Hand stepper;

@@ -14,10 +14,13 @@
 namespace {
 
 constexpr int kSteps = 1500;
-constexpr double kH = 0.01;
+// A run-time value, as in a user's program: with h a known constant GCC specialises the
+// hand-written loop for it (handwritten_compare.cpp, opaque()).
+volatile double step_size = 0.01;
 
 template <class Scheme>
 long generated() {
+  const double kH = step_size;
   tfem::cg_stepper<Scheme> stepper;
   bench::dp_state z;
   Scheme::initial_state(stepper.parameters(), z.data());
@@ -32,6 +35,7 @@ long generated() {
 
 template <class Hand>
 long hand_written() {
+  const double kH = step_size;
   Hand stepper;
   const auto z0 = bench::double_pendulum{}.initial_state();
   bench::dp_state z(z0.data());
