@@ -439,6 +439,27 @@ class header_writer {
       exprs.push_back(e);
       targets.push_back(t);
     };
+    // dM/dq_j = +-dM/dq_i for an earlier i (M depends on q_i - q_j, as for the double
+    // pendulum): then dM_j v and w_j = M^-1 dM_j v are +-those of i, exactly in floating
+    // point, and are not computed twice. copy_of[j] = i (or -1), copy_sign[j] = +-1.
+    std::vector<int> copy_of(static_cast<std::size_t>(n), -1), copy_sign(static_cast<std::size_t>(n), 1);
+    for (int j = 0; j < n && what >= 1; ++j) {
+      if (!st.dM_nonzero[j]) continue;
+      for (int i = 0; i < j && copy_of[static_cast<std::size_t>(j)] < 0; ++i) {
+        if (!st.dM_nonzero[i] || copy_of[static_cast<std::size_t>(i)] >= 0) continue;
+        for (const int sign : {1, -1}) {
+          bool same = true;
+          for (int r = 0; r < n && same; ++r)
+            for (int c = r; c < n && same; ++c)
+              same = (m_.dM[j][r][c] - sign * m_.dM[i][r][c]).expand().is_zero();
+          if (same) {
+            copy_of[static_cast<std::size_t>(j)] = i;
+            copy_sign[static_cast<std::size_t>(j)] = sign;
+            break;
+          }
+        }
+      }
+    }
     for (int i = 0; i < n; ++i)
       for (int j = i; j < n; ++j) add(m_.M[i][j], "m" + idx(i, j) + "_");
     if (what == 0) add(m_.V, "V_");
@@ -447,7 +468,8 @@ class header_writer {
       for (int i = 0; i < n; ++i)
         for (int r = 0; r < n; ++r)
           for (int c = r; c < n; ++c)
-            if (!m_.dM[i][r][c].is_zero()) add(m_.dM[i][r][c], "dM" + std::to_string(i) + "_" + idx(r, c) + "_");
+            if (copy_of[static_cast<std::size_t>(i)] < 0 && !m_.dM[i][r][c].is_zero())
+              add(m_.dM[i][r][c], "dM" + std::to_string(i) + "_" + idx(r, c) + "_");
     }
     if (what == 2)
       for (int i = 0; i < n; ++i)
@@ -518,8 +540,17 @@ class header_writer {
       return m_.dM[i][a][b].is_zero() ? std::string() : "dM" + std::to_string(i) + "_" + idx(a, b) + "_";
     };
     // dMv_i = dM/dq_i v, over the nonzero entries only.
+    auto copy = [&](int j, const std::string& what_i) {
+      return (copy_sign[static_cast<std::size_t>(j)] < 0 ? "-" : "") + what_i;
+    };
     for (int i = 0; i < n; ++i) {
       if (!st.dM_nonzero[i]) continue;
+      if (const int o = copy_of[static_cast<std::size_t>(i)]; o >= 0) {
+        for (int r = 0; r < n; ++r)
+          out_ << "    const " << T << " dMv" << i << "_" << r << "_ = "
+               << copy(i, "dMv" + std::to_string(o) + "_" + std::to_string(r) + "_") << ";\n";
+        continue;
+      }
       for (int r = 0; r < n; ++r) {
         std::vector<std::string> terms;
         for (int c = 0; c < n; ++c)
@@ -540,6 +571,12 @@ class header_writer {
     if (what == 2) {
       for (int j = 0; j < n; ++j) {
         if (!st.dM_nonzero[j]) continue;
+        if (const int o = copy_of[static_cast<std::size_t>(j)]; o >= 0) {
+          for (int r = 0; r < n; ++r)
+            out_ << "    const " << T << " w" << j << "_" << r << "_ = "
+                 << copy(j, "w" + std::to_string(o) + "_" + std::to_string(r) + "_") << ";\n";
+          continue;
+        }
         for (int r = 0; r < n; ++r) {
           out_ << "    const " << T << " w" << j << "_" << r << "_ = ";
           for (int c = 0; c < n; ++c) out_ << (c ? " + " : "") << inv(r, c) << " * dMv" << j << "_" << c << "_";
