@@ -72,8 +72,9 @@ class fixed_size_lu {
   // solar system with k = 2, took three times as long to compile unrolled).
   static constexpr int unroll_limit = 16;
 
-  // Loop form of eliminate<j>, the same operations.
-  bool eliminate_column(int j) {
+  // Column j's pivot: the first largest |entry| on or below the diagonal (as Eigen), swapped
+  // up. False if it is zero or not finite.
+  bool choose_pivot(int j) {
     int pivot_row = j;
     double largest = std::fabs(lu_(j, j));
     for (int i = j + 1; i < N; ++i) {
@@ -81,34 +82,20 @@ class fixed_size_lu {
       if (a > largest) largest = a, pivot_row = i;
     }
     row_of_pivot_[j] = pivot_row;
-    if (!(largest > 0.0 && largest <= DBL_MAX)) return false;
+    if (!(largest > 0.0 && largest <= DBL_MAX)) return false;  // zero, NaN or Inf
     if (pivot_row != j) lu_.row(j).swap(lu_.row(pivot_row));
-    const int rest = N - j - 1;
-    if (rest > 0) {
-      lu_.col(j).tail(rest) /= lu_(j, j);
-      lu_.bottomRightCorner(rest, rest).noalias() -= lu_.col(j).tail(rest) * lu_.row(j).tail(rest);
-    }
     return true;
   }
 
-  // Column j: choose the pivot (first largest |entry| on or below the diagonal, as Eigen),
-  // swap it up, scale the multipliers, update the trailing block. j is a template
-  // parameter so every block below has a compile-time size.
+  // Column j after its pivot: scale the multipliers, update the trailing block. j is a
+  // template parameter so every block has a compile-time size.
   template <int j>
   bool eliminate() {
     if constexpr (j == N) {
       return true;
     } else {
       constexpr int rest = N - j - 1;
-      int pivot_row = j;
-      double largest = std::fabs(lu_(j, j));
-      for (int i = j + 1; i < N; ++i) {
-        const double a = std::fabs(lu_(i, j));
-        if (a > largest) largest = a, pivot_row = i;
-      }
-      row_of_pivot_[j] = pivot_row;
-      if (!(largest > 0.0 && largest <= DBL_MAX)) return false;  // zero, NaN or Inf
-      if (pivot_row != j) lu_.row(j).swap(lu_.row(pivot_row));
+      if (!choose_pivot(j)) return false;
       if constexpr (rest > 0) {
         lu_.col(j).template tail<rest>() /= lu_(j, j);
         lu_.template bottomRightCorner<rest, rest>().noalias() -=
@@ -116,6 +103,17 @@ class fixed_size_lu {
       }
       return eliminate<j + 1>();
     }
+  }
+
+  // The same with run-time sizes, above unroll_limit.
+  bool eliminate_column(int j) {
+    if (!choose_pivot(j)) return false;
+    const int rest = N - j - 1;
+    if (rest > 0) {
+      lu_.col(j).tail(rest) /= lu_(j, j);
+      lu_.bottomRightCorner(rest, rest).noalias() -= lu_.col(j).tail(rest) * lu_.row(j).tail(rest);
+    }
+    return true;
   }
 
   // L y = P b (unit diagonal), row by row.
