@@ -36,22 +36,20 @@ struct newton_limits {
 };
 constexpr int hand_max_iterations = 25;
 
-template <int N>
-struct eigen_lu {
-  Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu;
+// Factorise K, solve K dx = R. A singular K shows as a non-converging Newton: the
+// hand-written loop has no checks.
+template <class LU, int N>
+struct lu_solver {
+  LU lu;
   Eigen::Matrix<double, N, 1> solve(const Eigen::Matrix<double, N, N>& K, const Eigen::Matrix<double, N, 1>& R) {
     lu.compute(K);
     return lu.solve(R);
   }
 };
 template <int N>
-struct tfem_lu {
-  tfem::fixed_size_lu<N> lu;
-  Eigen::Matrix<double, N, 1> solve(const Eigen::Matrix<double, N, N>& K, const Eigen::Matrix<double, N, 1>& R) {
-    lu.compute(K);  // a singular K shows as a non-converging Newton (the hand-written loop has no checks)
-    return lu.solve(R);
-  }
-};
+using eigen_lu = lu_solver<Eigen::PartialPivLU<Eigen::Matrix<double, N, N>>, N>;
+template <int N>
+using tfem_lu = lu_solver<tfem::fixed_size_lu<N>, N>;
 
 // z1 = z0 + d, d = h f(z0 + d / 2). Residual R = d - h f(z0 + d/2), tangent I - h/2 J.
 template <template <int> class Solver = eigen_lu>
