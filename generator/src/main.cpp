@@ -184,6 +184,13 @@ int main(int argc, char** argv) {
   std::string form_text = "auto";
   gen->add_option("--form", form_text, "auto (default), full (Table V) or eliminated (Tables II-IV)")
       ->check(CLI::IsMember({"auto", "full", "eliminated"}));
+  // One variable for both subcommands: only one of them runs.
+  std::string iteration_text = "auto";
+  const std::string iteration_help =
+      "fixed-point, simplified-newton, newton or auto (default: fixed point while it contracts fast, then "
+      "simplified Newton, then Newton, per step); the header holds only what the iteration uses";
+  gen->add_option("--iteration", iteration_text, iteration_help)
+      ->check(CLI::IsMember({"auto", "fixed-point", "simplified-newton", "newton"}));
 
   double h = NAN, T = NAN;
   std::string out_dir = "tfem-out";
@@ -198,6 +205,8 @@ int main(int argc, char** argv) {
   run->add_option("--T", T, "end time");
   run->add_option("--out", out_dir, "output directory for trajectory.csv and summary.json (default: tfem-out)");
   run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
+  run->add_option("--iteration", iteration_text, iteration_help)
+      ->check(CLI::IsMember({"auto", "fixed-point", "simplified-newton", "newton"}));
   run->add_option("--steps", steps_file, "file of step sizes, one per line, instead of --h (T = their sum)");
   run->add_option("--random-steps", random_steps, "HMIN:HMAX:SEED: random step sizes instead of --h (needs T)");
   run->add_flag("--quiet", quiet, "print only errors");
@@ -335,6 +344,7 @@ int main(int argc, char** argv) {
     if (run->count("--steps")) args.insert(args.end(), {"--steps", steps_file});
     if (run->count("--random-steps")) args.insert(args.end(), {"--random-steps", random_steps});
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
+    args.insert(args.end(), {"--iteration", iteration_text});
     if (halvings != 0) args.insert(args.end(), {"--retry-halvings", std::to_string(halvings)});
     if (no_refinement) args.push_back("--no-refinement");
     if (quiet) args.push_back("--quiet");

@@ -3,7 +3,14 @@
 #pragma once
 #include <Eigen/Dense>
 #include <cmath>
+#include <algorithm>
+#include <cfloat>
+#include <stdexcept>
+#include <string>
+#include <tfem/fixed_point.hpp>
 #include <tfem/newton.hpp>
+#include <tfem/scheme_traits.hpp>
+#include <tfem/simplified_newton.hpp>
 #include <type_traits>
 
 namespace tfem {
@@ -38,8 +45,36 @@ class cg_stepper {
   // cruder rule (e.g. gauss:1 for k = 2) it drops, so it is a property of the scheme.
   static constexpr order_type degree = Scheme::k;
 
-  explicit cg_stepper(parameters_type parameters = {}, newton_options options = {})
-      : parameters_(parameters), options_(options) {}
+  // Throws std::invalid_argument if options.iteration needs what the header leaves out
+  // (e.g. newton with a header generated for the fixed point only).
+  // The default options take the iteration the header was generated for (tfem gen
+  // --iteration, tfem_add_stepper(... ITERATION ...)); automatic for a header of all.
+  static newton_options default_options() {
+    newton_options o;
+    if constexpr (has_generated_iteration<Scheme>::value) parse_iteration(Scheme::iteration, o.iteration);
+    return o;
+  }
+
+  explicit cg_stepper(parameters_type parameters = {}, newton_options options = default_options())
+      : parameters_(parameters), options_(options) {
+    if (!supports(options.iteration))
+      throw std::invalid_argument(std::string("iteration ") + to_string(options.iteration) +
+                                  " is not available in this generated stepper (generated for " +
+                                  generated_iteration() + "); regenerate it with --iteration " +
+                                  to_string(options.iteration));
+  }
+
+  // Whether this scheme header supports an iteration (scheme_traits.hpp).
+  static constexpr bool supports(iteration_kind kind) {
+    switch (kind) {
+      case iteration_kind::fixed_point: return supports_fixed_point<Scheme>();
+      case iteration_kind::simplified_newton: return supports_simplified_newton<Scheme>();
+      case iteration_kind::newton: return supports_newton<Scheme>();
+      case iteration_kind::automatic:
+        return supports_fixed_point<Scheme>() || supports_simplified_newton<Scheme>() || supports_newton<Scheme>();
+    }
+    return false;
+  }
 
   // Advances z from t to t + h by solving (41) for d_J = z_J - z_1. On failure z is
   // left unchanged and the report says why. t is unused: H is autonomous.
@@ -61,16 +96,9 @@ class cg_stepper {
     Scheme::unknowns_from_nodes(dz.data(), x.data());
 
     const state_type z1 = z;
-    auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
-                                Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
-      return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
-    };
-    auto residual = [&](const unknowns_type& u, unknowns_type& R) {
-      return Scheme::residual(parameters_, z1.data(), u.data(), h, R.data());
-    };
     fixed_size_lu<n_unknowns> lu;
-    step_report report = newton_solve<n_unknowns>(
-        x, z1.template lpNorm<Eigen::Infinity>(), residual_tangent, residual, options_, lu);
+    bool have_lu = false;
+    step_report report = solve(z1, h, x, lu, have_lu);
     if (report.status != newton_status::converged) return report;
     if (Scheme::nodes_from_unknowns(parameters_, z1.data(), x.data(), h, dz.data()) != 0 || !dz.allFinite()) {
       report.status = newton_status::non_finite;
@@ -84,7 +112,9 @@ class cg_stepper {
     [[maybe_unused]] state_type z_end, compensation_end;
     if constexpr (has_extended_refinement<Scheme>::value) {
       if (extended_) {
-        if (const auto status = refine(z, x, h, lu, z_end, compensation_end); status != newton_status::converged) {
+        if (const auto status = refine(z, x, h, have_lu ? &lu : nullptr,
+                                           report.used == iteration_kind::newton, z_end, compensation_end);
+            status != newton_status::converged) {
           report.status = status;
           return report;
         }
@@ -160,6 +190,116 @@ class cg_stepper {
   const newton_options& options() const { return options_; }
 
  private:
+  static const char* generated_iteration() {
+    if constexpr (has_generated_iteration<Scheme>::value) return Scheme::iteration;
+    else return "auto";
+  }
+
+  // One element's system from the predictor x with the chosen iteration; on success x is the
+  // solution, and have_lu says whether lu holds a factorised tangent (Newton, frozen tangent).
+  step_report solve(const state_type& z1, double h, unknowns_type& x, fixed_size_lu<n_unknowns>& lu, bool& have_lu) {
+    const double state_norm = z1.template lpNorm<Eigen::Infinity>();
+    if (options_.iteration != iteration_kind::automatic)
+      return solve_with(options_.iteration, z1, state_norm, h, x, lu, have_lu, fixed_point_control{});
+
+    // Automatic: the cheapest iteration that is preferred now; on failure the next dearer
+    // one from the same predictor. After a fallback the dearer one is kept for a number of
+    // steps that doubles with every failed probe of the cheaper one (16 .. 1024), so a
+    // stiff stretch does not pay a failed fixed point per step, and a non-stiff one returns
+    // to the fixed point soon.
+    const unknowns_type x0 = x;
+    step_report total;
+    const bool probing = preferred_ > 0 && --steps_until_probe_ <= 0;
+    const int start = probing ? 0 : preferred_;
+    for (int level = start; level < 3; ++level) {
+      const iteration_kind kind = auto_order[level];
+      if (!supports(kind)) continue;
+      x = x0;
+      fixed_point_control control;
+      control.max_contraction = auto_max_contraction;
+      step_report r = solve_with(kind, z1, state_norm, h, x, lu, have_lu, control);
+      r.sweeps += total.sweeps;
+      r.iterations += total.iterations;
+      r.jacobians += total.jacobians;
+      total = r;
+      if (r.status != newton_status::converged) continue;
+      if (level == 0) {
+        preferred_ = 0;
+        probe_interval_ = min_probe_interval;
+      } else if (level > start || probing) {
+        // A fresh fallback keeps the dearer level for min_probe_interval steps; a failed probe
+        // doubles that.
+        probe_interval_ = probing ? std::min(2 * probe_interval_, max_probe_interval) : min_probe_interval;
+        preferred_ = level;
+        steps_until_probe_ = probe_interval_;
+      }
+      return total;
+    }
+    return total;
+  }
+
+  step_report solve_with(iteration_kind kind, const state_type& z1, double state_norm, double h, unknowns_type& x,
+                         fixed_size_lu<n_unknowns>& lu, bool& have_lu, const fixed_point_control& control) {
+    have_lu = false;
+    if (kind == iteration_kind::fixed_point) {
+      if constexpr (supports_fixed_point<Scheme>()) {
+        auto map = [&](const unknowns_type& u, unknowns_type& phi) {
+          if constexpr (has_fixed_point_map<Scheme>::value) {
+            return Scheme::fixed_point_map(parameters_, z1.data(), u.data(), h, phi.data());
+          } else {
+            // R(x) = x - Phi(x) in these forms (scheme_traits.hpp).
+            unknowns_type R;
+            const int fault = Scheme::residual(parameters_, z1.data(), u.data(), h, R.data());
+            phi = u - R;
+            return fault;
+          }
+        };
+        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+      }
+    }
+    auto residual = [&](const unknowns_type& u, unknowns_type& R) {
+      return Scheme::residual(parameters_, z1.data(), u.data(), h, R.data());
+    };
+    if (kind == iteration_kind::simplified_newton) {
+      if constexpr (is_stage_form<Scheme>() && has_gradient_hessian<Scheme>::value) {
+        step_report r;
+        r.used = iteration_kind::simplified_newton;
+        r.jacobians = 1;
+        if ((r.status = stage_newton_.prepare(parameters_, z1.data(), h)) != newton_status::converged) return r;
+        return stage_newton_.solve(x, state_norm, residual, options_);
+      } else if constexpr (has_residual_tangent<Scheme>::value) {
+        auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
+                                    Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
+          return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
+        };
+        step_report r = frozen_tangent_solve<n_unknowns>(x, state_norm, residual_tangent, residual, options_, lu);
+        have_lu = r.status == newton_status::converged;
+        return r;
+      }
+    }
+    if constexpr (has_residual_tangent<Scheme>::value) {
+      auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
+                                  Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
+        return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
+      };
+      step_report r = newton_solve<n_unknowns>(x, state_norm, residual_tangent, residual, options_, lu);
+      r.used = iteration_kind::newton;
+      have_lu = r.status == newton_status::converged;
+      return r;
+    }
+    step_report r;  // unreachable: the constructor refuses unsupported iterations
+    r.status = newton_status::not_contracting;
+    return r;
+  }
+
+  static constexpr iteration_kind auto_order[3] = {iteration_kind::fixed_point, iteration_kind::simplified_newton,
+                                                   iteration_kind::newton};
+  // Automatic gives up the fixed point when its contraction factor exceeds this: from a
+  // predictor error of ~1e-6 relative the sweeps to round-off are then more than ~25,
+  // dearer than a simplified Newton step for small and moderate systems.
+  static constexpr double auto_max_contraction = 0.35;
+  static constexpr int min_probe_interval = 16, max_probe_interval = 1024;
+
   // Continuing the previous element's polynomial z(alpha) = sum_I M_I(alpha) z_I (43) to
   // the new nodes, alpha_prev = 1 + (h / h_prev) alpha_J: error O(h^{k+1}).
   void predict_by_extrapolation(const state_type& z1, double h, increments_type& d) const {
@@ -193,20 +333,34 @@ class cg_stepper {
   // changed nothing measurable (1.7e-15 either way, double pendulum 1e5 steps) for +40% step time.
   // The end value z_1 + d is formed in long double; z is its rounding and the compensation the
   // rest (at most 11 bits, exact in double), so z - compensation is that end value exactly.
-  template <class LU>
-  newton_status refine(const state_type& z, const unknowns_type& x, double h, const LU& lu, state_type& z_end,
-                       state_type& compensation_end) const {
+  // Without a factorised tangent (the step was solved by the fixed point) the correction is
+  // the fixed-point sweep d <- d - R(d) in long double (S = I for (26) and (47)), repeated
+  // until it is below the long double rounding of d (each sweep contracts by ~ h L).
+  newton_status refine(const state_type& z, const unknowns_type& x, double h, const fixed_size_lu<n_unknowns>* lu,
+                       bool newton_tangent, state_type& z_end, state_type& compensation_end) const {
     static_assert(n_unknowns == n_state, "the refinement is for the full form with k = 1 ((26), (47))");
     using lstate = Eigen::Matrix<long double, n_state, 1>;
     const lstate z1 = z.template cast<long double>() - compensation_.template cast<long double>();
     lstate d = x.template cast<long double>(), R;
-    for (int sweep = 0; sweep < refinement_sweeps; ++sweep) {
+    // Newton's tangent is one update old (a second sweep changed nothing measurable); a frozen
+    // tangent or none contracts more slowly, so sweep until the correction reaches the floor.
+    const bool fresh_tangent = lu && newton_tangent;
+    const int sweeps = fresh_tangent ? refinement_sweeps : max_fixed_point_refinement_sweeps;
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
       if (Scheme::template residual<long double>(parameters_, z1.data(), d.data(), h, R.data()) != 0)
         return newton_status::singular_mass_matrix;
       if (!R.allFinite()) return newton_status::non_finite;
-      const unknowns_type dx = lu.solve(R.template cast<double>());
-      if (!dx.allFinite()) return newton_status::non_finite;
-      d -= dx.template cast<long double>();
+      lstate correction;
+      if (lu) {
+        const unknowns_type dx = lu->solve(R.template cast<double>());
+        if (!dx.allFinite()) return newton_status::non_finite;
+        correction = dx.template cast<long double>();
+      } else {
+        correction = R;
+      }
+      d -= correction;
+      const long double floor = 4 * LDBL_EPSILON * (d.cwiseAbs().maxCoeff() + z1.cwiseAbs().maxCoeff());
+      if (correction.cwiseAbs().maxCoeff() <= floor) break;
     }
     const lstate end = z1 + d;
     z_end = end.template cast<double>();
@@ -215,6 +369,7 @@ class cg_stepper {
     return newton_status::converged;
   }
   static constexpr int refinement_sweeps = 1;
+  static constexpr int max_fixed_point_refinement_sweeps = 6;
 
   parameters_type parameters_;
   newton_options options_;
@@ -225,6 +380,14 @@ class cg_stepper {
   bool has_history_ = false;
   bool compensated_ = true;
   bool extended_ = true;
+  // Automatic iteration: the level of auto_order tried first, and when to probe the cheapest.
+  int preferred_ = 0;
+  int steps_until_probe_ = 0;
+  int probe_interval_ = 16;
+  struct no_stage_newton {};
+  std::conditional_t<is_stage_form<Scheme>() && has_gradient_hessian<Scheme>::value,
+                     stage_simplified_newton<Scheme>, no_stage_newton>
+      stage_newton_;
 };
 
 }  // namespace tfem

@@ -13,7 +13,12 @@ namespace tfem {
 struct integrate_result {
   newton_status status = newton_status::converged;
   std::size_t steps = 0;              // successful steps
-  std::size_t newton_iterations = 0;  // over all steps, including a failed last one
+  std::size_t newton_iterations = 0;  // linear solves over all steps, including a failed last one
+  std::size_t fixed_point_sweeps = 0; // Phi evaluations over all steps (iteration.hpp)
+  std::size_t jacobians = 0;          // tangent or Jacobian evaluations over all steps
+  // Successful steps by the iteration that solved them, indexed by iteration_kind
+  // (automatic is never an entry: it always resolves to one of the other three).
+  std::size_t steps_by_kind[n_iteration_kinds] = {};
   double t_fail = NAN;                // start of the element that failed
   std::size_t step_fail = 0;          // its number, counting from 1
   step_report last;                   // report of the last step attempted
@@ -29,8 +34,20 @@ struct integrate_result {
     char text[320];
     switch (status) {
       case newton_status::max_iterations:
-        std::snprintf(text, sizeof text, "Newton did not converge %s after %d iterations, residual norm %.2g",
-                      where, last.iterations, last.residual_norm);
+        std::snprintf(text, sizeof text, "%s did not converge %s after %d iterations, residual norm %.2g",
+                      last.used == iteration_kind::simplified_newton ? "simplified Newton" : "Newton", where,
+                      last.iterations, last.residual_norm);
+        break;
+      case newton_status::not_contracting:
+        if (last.used == iteration_kind::fixed_point)
+          std::snprintf(text, sizeof text,
+                        "fixed-point iteration did not converge %s (%d sweeps, residual norm %.2g): the step is "
+                        "too large for it (stiff); use --iteration auto or newton, or a smaller step",
+                        where, last.sweeps, last.residual_norm);
+        else
+          std::snprintf(text, sizeof text, "%s diverged %s after %d iterations, residual norm %.2g",
+                        last.used == iteration_kind::simplified_newton ? "simplified Newton" : "Newton", where,
+                        last.iterations, last.residual_norm);
         break;
       case newton_status::non_finite:
         std::snprintf(text, sizeof text,
@@ -67,8 +84,11 @@ bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double
              integrate_result& result, Observer& observer) {
   result.last = stepper.do_step(z, t, h);
   result.newton_iterations += static_cast<std::size_t>(result.last.iterations);
+  result.fixed_point_sweeps += static_cast<std::size_t>(result.last.sweeps);
+  result.jacobians += static_cast<std::size_t>(result.last.jacobians);
   if (result.last.status == newton_status::converged) {
     ++result.steps;
+    ++result.steps_by_kind[static_cast<int>(result.last.used)];
     return true;
   }
   if (halvings > 0) {

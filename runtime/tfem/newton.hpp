@@ -1,10 +1,12 @@
 // Newton's method for the nonlinear system (41) of one time element: options, outcome,
-// and a solver on fixed-size Eigen types (no heap allocation).
+// and a solver on fixed-size Eigen types (no heap allocation). The options and the report
+// are shared by all iterations (fixed_point.hpp, simplified_newton.hpp).
 #pragma once
 #include <Eigen/Dense>
 #include <cfloat>
 #include <cmath>
 #include <tfem/fixed_size_lu.hpp>
+#include <tfem/iteration.hpp>
 
 namespace tfem {
 
@@ -28,9 +30,14 @@ struct newton_options {
   // and for stiff forces (h omega >> 1), it grows with K as the rounding of R does. (A floor
   // without K rejected converged steps of the FPU chain with omega = 1000, see tfem stress.)
   double residual_tol = 1e-10;
+  // Which iteration solves each element (iteration.hpp); automatic picks per step.
+  iteration_kind iteration = iteration_kind::automatic;
+  // Upper bound on fixed-point sweeps per element (each costs one residual's gradient
+  // evaluations). The sweeps stop earlier when the increment stops decreasing.
+  int max_sweeps = 100;
 };
 
-enum class newton_status { converged, max_iterations, non_finite, singular_tangent, singular_mass_matrix };
+enum class newton_status { converged, max_iterations, non_finite, singular_tangent, singular_mass_matrix, not_contracting };
 
 inline const char* to_string(newton_status s) {
   switch (s) {
@@ -39,16 +46,43 @@ inline const char* to_string(newton_status s) {
     case newton_status::non_finite: return "non_finite";
     case newton_status::singular_tangent: return "singular_tangent";
     case newton_status::singular_mass_matrix: return "singular_mass_matrix";
+    case newton_status::not_contracting: return "not_contracting";
   }
   return "unknown";
 }
 
 struct step_report {
   newton_status status = newton_status::converged;
-  int iterations = 0;           // tangent evaluations (= linear solves)
+  iteration_kind used = iteration_kind::newton;  // the iteration that produced this outcome
+  int iterations = 0;           // linear solves (Newton, simplified Newton); 0 for the fixed point
+  int sweeps = 0;               // fixed-point sweeps (Phi evaluations), also those of a fixed point
+                                // that automatic gave up before switching
+  int jacobians = 0;            // tangent or Jacobian evaluations
   double residual_norm = 0.0;   // ||R||_inf of the last residual evaluated
   double increment_norm = 0.0;  // ||dx||_inf of the last Newton update
 };
+
+namespace detail {
+// For linearly converging iterations (fixed point, simplified Newton): whether the update
+// `inc` after one of `previous` leaves only round-off. Either it is at the floor, or it no
+// longer decreases (only rounding is left to shuffle), or the remaining error of the next
+// iterate, theta / (1 - theta) inc with the observed rate theta = inc / previous (the
+// estimate RADAU5 uses, Hairer & Wanner II, IV.8), is below the floor. After the first
+// update no rate is known, and only the floor counts.
+inline bool reached_roundoff(double inc, double previous, double floor) {
+  if (inc <= floor) return true;
+  if (std::isinf(previous)) return false;  // the first update: no rate observed yet
+  if (!(inc < previous)) return true;
+  const double theta = inc / previous;
+  return theta * inc <= (1.0 - theta) * floor;
+}
+// The level of round-off in an update of the unknowns x: 4 eps |x|. Not eps |z_1|: the
+// rounding of the stage values z_1 + x reaches Phi only through h f', a factor h L smaller,
+// and stopping at eps |z_1| would leave x less accurate than Newton leaves it (measured: a
+// pendulum phase off by 1.5e-9 after 2e4 steps). Where that rounding is above 4 eps |x|,
+// the increments stop decreasing there, which ends the iteration too.
+inline double roundoff_floor(double xn) { return 4.0 * DBL_EPSILON * xn; }
+}  // namespace detail
 
 // Solves R(x) = 0 starting from x. residual_tangent(x, R, K) and residual(x, R) return 0
 // or a nonzero fault code of the generated scheme (1 = singular mass matrix).
@@ -77,6 +111,7 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
   };
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     report.iterations = iteration;
+    report.jacobians = iteration;
     if (residual_tangent(x, R, K) != 0) return fail(newton_status::singular_mass_matrix);
 
     // Neither R nor K is scanned for NaN/Inf up front (N + N^2 tests per iteration, as much

@@ -223,6 +223,12 @@ int run_main(int argc, char** argv) {
   app.add_option("--t0", t0, "start time")->capture_default_str();
   app.add_option("--out", out, "output directory")->capture_default_str();
   app.add_option("--max-iterations", options.max_iterations, "Newton iterations per step")->capture_default_str();
+  std::string iteration_name = "auto";
+  app.add_option("--iteration", iteration_name,
+                 "fixed-point, simplified-newton, newton or auto (fixed point while it contracts fast, then "
+                 "simplified Newton, then Newton, per step)")
+      ->capture_default_str();
+  app.add_option("--max-sweeps", options.max_sweeps, "fixed-point sweeps per step")->capture_default_str();
   integrate_options retry;
   app.add_option("--retry-halvings", retry.max_halvings,
                  "retry a failed element as two halves, up to N times nested (default 0: a failure is an error)")
@@ -270,6 +276,13 @@ int run_main(int argc, char** argv) {
     if (T < t0) return error("--T (end time) must not be before --t0");
   }
   if (options.max_iterations < 1) return error("--max-iterations must be at least 1");
+  if (options.max_sweeps < 1) return error("--max-sweeps must be at least 1");
+  if (!parse_iteration(iteration_name.c_str(), options.iteration))
+    return error("--iteration: expected fixed-point, simplified-newton, newton or auto, got '" + iteration_name + "'");
+  if (!cg_stepper<Scheme>::supports(options.iteration))
+    return error(std::string("--iteration ") + iteration_name +
+                 ": not available in this stepper (its header was generated without what it needs; "
+                 "regenerate with --iteration " + iteration_name + " or auto)");
   if (retry.max_halvings < 0 || retry.max_halvings > 30) return error("--retry-halvings must be between 0 and 30");
 
   // The step sequence: nodes t_0 .. t_N for integrate_times with --steps / --random-steps,
@@ -346,6 +359,12 @@ int run_main(int argc, char** argv) {
         {"max_abs_dH", energy.max_abs_dH()}, {"e_H", energy.e_H()}};
     for (int i = 0; i < Scheme::n_invariants; ++i)
       summary[std::string("max_abs_d") + Scheme::invariant_names[i]] = energy.max_abs_dI()[i];
+    summary["iteration"] = to_string(options.iteration);
+    summary["steps_fixed_point"] = result.steps_by_kind[static_cast<int>(iteration_kind::fixed_point)];
+    summary["steps_simplified_newton"] = result.steps_by_kind[static_cast<int>(iteration_kind::simplified_newton)];
+    summary["steps_newton"] = result.steps_by_kind[static_cast<int>(iteration_kind::newton)];
+    summary["fixed_point_sweeps"] = result.fixed_point_sweeps;
+    summary["jacobians"] = result.jacobians;
     summary["extended_refinement"] = cg_stepper<Scheme>::supports_extended_refinement && !no_refinement;
     summary["h_min"] = h_min;
     summary["h_max"] = h_max;
@@ -365,8 +384,15 @@ int run_main(int argc, char** argv) {
                     from_file ? steps_file.c_str() : "random", h_min, h_max, h, t0, T);
       else
         std::printf("  steps              %zu  (h = %g, t = %g .. %g)\n", result.steps, h, t0, T);
-      std::printf("  Newton iterations  %zu  (%.2f per step)\n", result.newton_iterations,
-                  result.steps ? double(result.newton_iterations) / double(result.steps) : 0.0);
+      const double per = result.steps ? 1.0 / double(result.steps) : 0.0;
+      std::printf("  iteration          %s: fixed point %zu, simplified Newton %zu, Newton %zu steps\n",
+                  to_string(options.iteration),
+                  result.steps_by_kind[static_cast<int>(iteration_kind::fixed_point)],
+                  result.steps_by_kind[static_cast<int>(iteration_kind::simplified_newton)],
+                  result.steps_by_kind[static_cast<int>(iteration_kind::newton)]);
+      std::printf("  per step           %.2f fixed-point sweeps, %.2f linear solves, %.2f Jacobians\n",
+                  double(result.fixed_point_sweeps) * per, double(result.newton_iterations) * per,
+                  double(result.jacobians) * per);
       std::printf("  H0                 %.17g\n", energy.H0());
       if (H0 > dH)  // relative to H0 only when H0 is not itself at the level of the error
         std::printf("  max |H_n - H_0|    %.3e  (relative %.3e)\n", dH, dH / H0);

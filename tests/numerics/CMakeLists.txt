@@ -4,10 +4,13 @@
 tfem_add_stepper(pendulum_k1_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE gauss:2)
 # The full form of a scheme the generator would eliminate, to compare the two.
 tfem_add_stepper(fpu_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/fpu.toml K 2 QUADRATURE gauss:2 FORM full)
+# The outer solar system, for the iterations' agreement on an N-body problem.
+tfem_add_stepper(solar_system_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K 2 QUADRATURE gauss:2)
 
 add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp test_conservation.cpp
-                             test_refinement.cpp)
+                             test_refinement.cpp test_iterations.cpp)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/generated)
-target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 fpu_k2_gauss_2_full GTest::gtest_main)
+target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 fpu_k2_gauss_2_full solar_system_k2_gauss_2
+                      GTest::gtest_main)
 target_compile_options(test_numerics PRIVATE -Wall -Wextra)
 gtest_discover_tests(test_numerics)

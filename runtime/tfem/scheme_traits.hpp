@@ -1,0 +1,85 @@
+// What a generated (or hand-written) scheme header offers, detected at compile time, so
+// that a header generated for one iteration (docs/generated-interface.md: a fixed-point
+// header has no Hessian and no tangent) compiles with the runtime and pays nothing for
+// the iterations it leaves out.
+#pragma once
+#include <type_traits>
+#include <utility>
+
+namespace tfem {
+
+namespace detail {
+constexpr bool same_text(const char* a, const char* b) {
+  while (*a && *a == *b) ++a, ++b;
+  return *a == *b;
+}
+}  // namespace detail
+
+template <class S, class = void>
+struct has_residual_tangent : std::false_type {};
+template <class S>
+struct has_residual_tangent<S, std::void_t<decltype(S::residual_tangent(
+                                   std::declval<const typename S::parameters&>(), std::declval<const double*>(),
+                                   std::declval<const double*>(), 0.0, std::declval<double*>(),
+                                   std::declval<double*>()))>> : std::true_type {};
+
+template <class S, class = void>
+struct has_fixed_point_map : std::false_type {};
+template <class S>
+struct has_fixed_point_map<S, std::void_t<decltype(S::fixed_point_map(
+                                  std::declval<const typename S::parameters&>(), std::declval<const double*>(),
+                                  std::declval<const double*>(), 0.0, std::declval<double*>()))>> : std::true_type {};
+
+template <class S, class = void>
+struct has_gradient_hessian : std::false_type {};
+template <class S>
+struct has_gradient_hessian<S, std::void_t<decltype(S::gradient_hessian(
+                                   std::declval<const typename S::parameters&>(), std::declval<const double*>(),
+                                   std::declval<double*>(), std::declval<double*>())),
+                                           decltype(S::hessian_pattern), decltype(S::n_hessian)>> : std::true_type {};
+
+template <class S, class = void>
+struct has_generated_iteration : std::false_type {};
+template <class S>
+struct has_generated_iteration<S, std::void_t<decltype(S::iteration)>> : std::true_type {};
+
+template <class S, class = void>
+struct declares_unknowns : std::false_type {};
+template <class S>
+struct declares_unknowns<S, std::void_t<decltype(S::unknowns)>> : std::true_type {};
+
+// The Runge-Kutta form (A.1)-(A.3): unknowns Y_l = z(xi_l) - z_1 and the table a of the
+// stage equations Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m).
+template <class S>
+constexpr bool is_stage_form() {
+  if constexpr (declares_unknowns<S>::value) return detail::same_text(S::unknowns, "stage increments");
+  else return false;
+}
+
+// Whether R(x) = x - Phi(x) already (the preconditioner S of the fixed-point form is the
+// identity): the stage form, and the full form with k = 1 (A = 1: (26), (47), midpoint,
+// trapezoidal). Then a header without fixed_point_map can still run the fixed point.
+template <class S>
+constexpr bool residual_is_fixed_point_form() {
+  if constexpr (is_stage_form<S>()) return true;
+  else if constexpr (declares_unknowns<S>::value) return S::k == 1 && detail::same_text(S::unknowns, "nodal increments");
+  else return S::k == 1 && S::n_unknowns == S::n_state;
+}
+
+template <class S>
+constexpr bool supports_fixed_point() {
+  return has_fixed_point_map<S>::value || residual_is_fixed_point_form<S>();
+}
+// Simplified Newton: in the stage form from the Hessian at z_1 (no tangent needed),
+// otherwise by freezing the exact tangent for the step.
+template <class S>
+constexpr bool supports_simplified_newton() {
+  if constexpr (is_stage_form<S>()) return has_gradient_hessian<S>::value || has_residual_tangent<S>::value;
+  else return has_residual_tangent<S>::value;
+}
+template <class S>
+constexpr bool supports_newton() {
+  return has_residual_tangent<S>::value;
+}
+
+}  // namespace tfem

@@ -1,0 +1,242 @@
+// Simplified Newton for the system of one time element: the iteration matrix is formed
+// once per step and reused for every iterate.
+//
+// Stage (Runge-Kutta) form, R(Y) = Y - h (a (x) I) F(z_1 + Y): the iteration matrix is
+// I - h a (x) J with J = dF/dz at z_1 (F = Jmat grad H, so J = Jmat Hess H(z_1)). With the
+// eigendecomposition a = T Lambda T^-1 it splits into the n x n blocks I - h lambda_j J
+// (Hairer & Wanner, Solving ODEs II, IV.8, the RADAU5 device): the conjugate pairs of the
+// Gauss matrix need one complex factorisation each and a real eigenvalue (k odd) one real
+// one, floor(k/2) complex + (k mod 2) real matrices of size n instead of one of size k n.
+//
+// Other forms (nodal, eliminated, (26), (47)): the exact tangent at the predictor, factorised
+// once, is reused for the step (its size is that of the unknowns; for k = 1 it is n).
+#pragma once
+#include <Eigen/Dense>
+#include <cfloat>
+#include <cmath>
+#include <complex>
+#include <tfem/fixed_size_lu.hpp>
+#include <tfem/newton.hpp>
+
+namespace tfem {
+
+namespace detail {
+// ||R|| small enough at x, with the tangent norm kn (newton_options, residual criterion).
+inline bool residual_accepted(double rn, double xn, double state_norm, double kn, const newton_options& o) {
+  return rn <= kn * (o.residual_tol * xn + 64.0 * DBL_EPSILON * (xn + state_norm));
+}
+}  // namespace detail
+
+// The eigenstructure of a stage table a (s x s), computed once per scheme in double: it
+// only shapes the iteration matrix, never the solution (the residual is exact), so its
+// rounding costs at most a slightly slower contraction.
+template <int S>
+struct stage_eigenstructure {
+  using cmatrix = Eigen::Matrix<std::complex<double>, S, S>;
+  cmatrix T, T_inv;  // a = T diag(lambda) T^-1, conjugate pairs with conjugate columns
+  std::complex<double> lambda[S];
+  // 0: real eigenvalue (one real block), 1: first of a conjugate pair (one complex block),
+  // 2: its partner (no block: its solution is the conjugate of the leader's).
+  int kind[S];
+  double a_norm = 0.0;  // ||a||_inf, for the residual floor
+  bool ok = false;
+
+  template <class Table>
+  explicit stage_eigenstructure(const Table& a) {
+    Eigen::Matrix<double, S, S> A;
+    for (int l = 0; l < S; ++l)
+      for (int m = 0; m < S; ++m) A(l, m) = a[l][m];
+    a_norm = A.cwiseAbs().rowwise().sum().maxCoeff();
+    Eigen::EigenSolver<Eigen::Matrix<double, S, S>> es(A);
+    if (es.info() != Eigen::Success) return;
+    const auto values = es.eigenvalues();
+    const auto vectors = es.eigenvectors();
+    bool used[S] = {};
+    for (int j = 0; j < S; ++j) {
+      if (used[j]) continue;
+      used[j] = true;
+      lambda[j] = values(j);
+      const double scale = std::abs(values(j));
+      if (std::fabs(values(j).imag()) <= 1e-12 * scale) {
+        kind[j] = 0;
+        lambda[j] = values(j).real();
+        T.col(j) = vectors.col(j).real().template cast<std::complex<double>>();
+        continue;
+      }
+      // Find the conjugate partner and give it exactly the conjugate column.
+      int partner = -1;
+      for (int m = j + 1; m < S && partner < 0; ++m)
+        if (!used[m] && std::abs(values(m) - std::conj(values(j))) <= 1e-10 * scale) partner = m;
+      if (partner < 0) return;
+      used[partner] = true;
+      const bool leader_first = values(j).imag() > 0;
+      const int lead = leader_first ? j : partner, other = leader_first ? partner : j;
+      lambda[lead] = values(lead);
+      lambda[other] = std::conj(values(lead));
+      T.col(lead) = vectors.col(lead);
+      T.col(other) = vectors.col(lead).conjugate();
+      kind[lead] = 1;
+      kind[other] = 2;
+    }
+    T_inv = T.inverse();
+    ok = T_inv.allFinite();
+  }
+};
+
+// Simplified Newton in the stage form (see the top of this file).
+template <class Scheme>
+class stage_simplified_newton {
+ public:
+  static constexpr int s = Scheme::n_quad;
+  static constexpr int n = Scheme::n_state;
+  static constexpr int ndof = Scheme::ndof;
+  static constexpr int N = Scheme::n_unknowns;
+  static_assert(N == s * n, "stage form: s stages of n_state unknowns");
+  using vector = Eigen::Matrix<double, N, 1>;
+  using rmatrix = Eigen::Matrix<double, n, n>;
+  using cmatrix = Eigen::Matrix<std::complex<double>, n, n>;
+  using cvector = Eigen::Matrix<std::complex<double>, n, 1>;
+
+  static const stage_eigenstructure<s>& eigen() {
+    static const stage_eigenstructure<s> table(Scheme::a);
+    return table;
+  }
+
+  // The Jacobian J = Jmat Hess H(z_1) and the factorised blocks I - h lambda_j J. Returns
+  // converged, or why the iteration matrix could not be formed.
+  newton_status prepare(const typename Scheme::parameters& P, const double* z1, double h) {
+    const auto& E = eigen();
+    if (!E.ok) return newton_status::singular_tangent;
+    double g[n], hs[Scheme::n_hessian > 0 ? Scheme::n_hessian : 1];
+    if (Scheme::gradient_hessian(P, z1, g, hs) != 0) return newton_status::singular_mass_matrix;
+    rmatrix hess = rmatrix::Zero();
+    for (int e = 0; e < Scheme::n_hessian; ++e) {
+      hess(Scheme::hessian_pattern[e][0], Scheme::hessian_pattern[e][1]) = hs[e];
+      hess(Scheme::hessian_pattern[e][1], Scheme::hessian_pattern[e][0]) = hs[e];
+    }
+    // F = (dH/dp, -dH/dq) (3): rows of J are the p rows of Hess H, then minus its q rows.
+    J_.template topRows<ndof>() = hess.template bottomRows<ndof>();
+    J_.template bottomRows<ndof>() = -hess.template topRows<ndof>();
+    if (!J_.allFinite()) return newton_status::non_finite;
+    tangent_norm_ = 1.0 + h * E.a_norm * J_.cwiseAbs().rowwise().sum().maxCoeff();
+    for (int j = 0; j < s; ++j) {
+      if (E.kind[j] == 0) {
+        const rmatrix Mj = rmatrix::Identity() - (h * E.lambda[j].real()) * J_;
+        if (!real_lu_[j].compute(Mj)) return newton_status::singular_tangent;
+      } else if (E.kind[j] == 1) {
+        const cmatrix Mj = cmatrix::Identity() - (h * E.lambda[j]) * J_.template cast<std::complex<double>>();
+        complex_lu_[j].compute(Mj);
+        if (!(std::abs(complex_lu_[j].determinant()) > 0)) return newton_status::singular_tangent;
+      }
+    }
+    return newton_status::converged;
+  }
+
+  // Iterates Y <- Y - (I - h a (x) J)^-1 R(Y) from Y (the predictor) with the blocks of
+  // prepare(). The convergence test is Newton's (newton_options), at the updated iterate,
+  // whose residual is also the start of the next iteration (no extra evaluation).
+  template <class ResidualFn>
+  step_report solve(vector& Y, double state_norm, ResidualFn&& residual, const newton_options& options) const {
+    const auto& E = eigen();
+    step_report report;
+    report.used = iteration_kind::simplified_newton;
+    report.jacobians = 1;
+    const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
+    vector R;
+    if (residual(Y, R) != 0) return fail(report, newton_status::singular_mass_matrix);
+    double previous = INFINITY;
+    for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+      report.iterations = iteration;
+      // W = (T^-1 (x) I) R: column j = sum_l T^-1_jl R_l.
+      Eigen::Map<const Eigen::Matrix<double, n, s>> Rm(R.data());
+      Eigen::Matrix<double, n, s> dY = Eigen::Matrix<double, n, s>::Zero();
+      for (int j = 0; j < s; ++j) {
+        if (E.kind[j] == 2) continue;
+        if (E.kind[j] == 0) {
+          Eigen::Matrix<double, n, 1> w = Rm * E.T_inv.row(j).real().transpose();
+          const Eigen::Matrix<double, n, 1> dw = real_lu_[j].solve(w);
+          for (int l = 0; l < s; ++l) dY.col(l) += E.T(l, j).real() * dw;
+        } else {
+          const cvector w = Rm.template cast<std::complex<double>>() * E.T_inv.row(j).transpose();
+          const cvector dw = complex_lu_[j].solve(w);
+          for (int l = 0; l < s; ++l) dY.col(l) += 2.0 * (E.T(l, j) * dw).real();
+        }
+      }
+      Eigen::Map<const vector> dx(dY.data());
+      if (!std::isfinite(dx.sum())) return fail(report, newton_status::non_finite);
+      Y -= dx;
+      report.increment_norm = dx.template lpNorm<Eigen::Infinity>();
+      if (residual(Y, R) != 0) return fail(report, newton_status::singular_mass_matrix);
+      report.residual_norm = R.template lpNorm<Eigen::Infinity>();
+      if (!std::isfinite(report.residual_norm)) return fail(report, newton_status::non_finite);
+      // Linear convergence: iterate to round-off (as the fixed point does), so that every
+      // iteration ends on the same solution to rounding; a growing increment above the
+      // tolerance means the frozen matrix does not contract.
+      const double yn = Y.template lpNorm<Eigen::Infinity>();
+      if (report.increment_norm <= increment_limit &&
+          detail::residual_accepted(report.residual_norm, yn, state_norm, tangent_norm_, options) &&
+          detail::reached_roundoff(report.increment_norm, previous, detail::roundoff_floor(yn)))
+        return report;
+      if (iteration > 1 && report.increment_norm > previous) return fail(report, newton_status::not_contracting);
+      previous = report.increment_norm;
+    }
+    return fail(report, newton_status::max_iterations);
+  }
+
+ private:
+  static step_report fail(step_report r, newton_status s) {
+    r.status = s;
+    return r;
+  }
+  rmatrix J_;
+  double tangent_norm_ = 1.0;
+  fixed_size_lu<n> real_lu_[s];
+  Eigen::PartialPivLU<cmatrix> complex_lu_[s];
+};
+
+// Simplified Newton with the exact tangent frozen at the predictor: one tangent evaluation
+// and one factorisation per step. On success lu holds that factorisation (for the
+// refinement of (26) and (47)).
+template <int N, class ResidualTangentFn, class ResidualFn>
+step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
+                                 ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
+                                 const newton_options& options, fixed_size_lu<N>& lu) {
+  using vector = Eigen::Matrix<double, N, 1>;
+  using matrix = Eigen::Matrix<double, N, N>;
+  vector R = vector::Zero();
+  matrix K;
+  step_report report;
+  report.used = iteration_kind::simplified_newton;
+  report.jacobians = 1;
+  auto fail = [&](newton_status s) {
+    report.status = s;
+    report.residual_norm = R.template lpNorm<Eigen::Infinity>();
+    return report;
+  };
+  const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
+  if (residual_tangent(x, R, K) != 0) return fail(newton_status::singular_mass_matrix);
+  if (!lu.compute(K))
+    return fail(R.allFinite() && K.allFinite() ? newton_status::singular_tangent : newton_status::non_finite);
+  const double tangent_norm = K.cwiseAbs().rowwise().sum().maxCoeff();
+  double previous = INFINITY;
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    report.iterations = iteration;
+    const vector dx = lu.solve(R);
+    if (!std::isfinite(dx.sum())) return fail(newton_status::non_finite);
+    x -= dx;
+    report.increment_norm = dx.template lpNorm<Eigen::Infinity>();
+    if (residual(x, R) != 0) return fail(newton_status::singular_mass_matrix);
+    report.residual_norm = R.template lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(report.residual_norm)) return fail(newton_status::non_finite);
+    const double xn = x.template lpNorm<Eigen::Infinity>();
+    if (report.increment_norm <= increment_limit &&
+        detail::residual_accepted(report.residual_norm, xn, state_norm, tangent_norm, options) &&
+        detail::reached_roundoff(report.increment_norm, previous, detail::roundoff_floor(xn)))
+      return report;
+    if (iteration > 1 && report.increment_norm > previous) return fail(newton_status::not_contracting);
+    previous = report.increment_norm;
+  }
+  return fail(newton_status::max_iterations);
+}
+
+}  // namespace tfem

@@ -1,0 +1,197 @@
+// The iterations of the runtime (fixed point, simplified Newton, Newton, automatic) solve
+// the same element equations, so they must end on the same trajectory to rounding, and the
+// energy-conserving schemes must keep their energy bounds whichever iteration solves them.
+// Tolerances: final states agree with full Newton to 1e-12 relative over a few hundred
+// steps (each iteration stops at round-off, ~eps |z| per step; a few hundred steps of
+// rounding differences, amplified at most mildly over these short horizons, stay well below
+// 1e-12); energy |H_n - H_0| <= 1e-13 max(1, |H_0|) as in test_conservation.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <string>
+#include <tfem/cg_stepper.hpp>
+#include <tfem/integrate.hpp>
+
+#include "central_force_k1_discrete_gradient.hpp"
+#include "central_force_k1_gauss_2.hpp"
+#include "double_pendulum_k1_discrete_gradient.hpp"
+#include "double_pendulum_k1_gauss_3.hpp"
+#include "double_pendulum_k1_midpoint.hpp"
+#include "fpu_k1_exact.hpp"
+#include "fpu_k2_gauss_2.hpp"
+#include "fpu_k2_gauss_2_full.hpp"
+#include "henon_heiles_k1_exact.hpp"
+#include "henon_heiles_k3_exact.hpp"
+#include "kepler_k1_discrete_gradient.hpp"
+#include "kepler_k2_gauss_2.hpp"
+#include "pendulum_k1_discrete_gradient.hpp"
+#include "pendulum_k1_exact.hpp"
+#include "pendulum_k1_gauss_1.hpp"
+#include "pendulum_k1_midpoint.hpp"
+#include "pendulum_k1_trapezoidal.hpp"
+#include "pendulum_k2_gauss_2.hpp"
+#include "pendulum_k3_gauss_3.hpp"
+#include "solar_system_k2_gauss_2.hpp"
+
+namespace {
+
+using tfem::iteration_kind;
+
+template <class S>
+struct run_outcome {
+  typename tfem::cg_stepper<S>::state_type z;
+  tfem::integrate_result result;
+  double max_dH = 0, H0 = 0;
+};
+
+template <class S>
+run_outcome<S> run(iteration_kind kind, double h, std::size_t n, typename S::parameters P = {}) {
+  tfem::newton_options o;
+  o.iteration = kind;
+  tfem::cg_stepper<S> stepper(P, o);
+  run_outcome<S> out;
+  S::initial_state(P, out.z.data());
+  out.H0 = S::hamiltonian(P, out.z.data());
+  out.result = tfem::integrate_n_steps(stepper, out.z, 0.0, h, n, [&](const auto& z, double) {
+    out.max_dH = std::fmax(out.max_dH, std::fabs(S::hamiltonian(P, z.data()) - out.H0));
+  });
+  return out;
+}
+
+constexpr iteration_kind all_kinds[] = {iteration_kind::fixed_point, iteration_kind::simplified_newton,
+                                        iteration_kind::automatic};
+
+template <class S>
+void expect_same_answer(const char* name, double h, std::size_t n, double tolerance = 1e-12) {
+  const auto reference = run<S>(iteration_kind::newton, h, n);
+  ASSERT_TRUE(reference.result.ok()) << name << ": " << reference.result.message();
+  for (const iteration_kind kind : all_kinds) {
+    if (!tfem::cg_stepper<S>::supports(kind)) {
+      ADD_FAILURE() << name << ": " << tfem::to_string(kind) << " not supported";
+      continue;
+    }
+    const auto r = run<S>(kind, h, n);
+    ASSERT_TRUE(r.result.ok()) << name << " " << tfem::to_string(kind) << ": " << r.result.message();
+    const double scale = reference.z.template lpNorm<Eigen::Infinity>();
+    const double diff = (r.z - reference.z).template lpNorm<Eigen::Infinity>() / scale;
+    EXPECT_LE(diff, tolerance) << name << " " << tfem::to_string(kind);
+    std::printf("%-36s %-18s rel. difference to Newton %.2e, per step: %.2f sweeps, %.2f solves, %.2f Jacobians\n",
+                name, tfem::to_string(kind), diff, double(r.result.fixed_point_sweeps) / double(n),
+                double(r.result.newton_iterations) / double(n), double(r.result.jacobians) / double(n));
+  }
+}
+
+TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
+  namespace g = tfem_generated;
+  expect_same_answer<g::pendulum_k1_gauss_1::scheme>("pendulum cG(1) gauss:1", 0.05, 400);
+  expect_same_answer<g::pendulum_k1_midpoint::scheme>("pendulum cG(1) midpoint", 0.05, 400);
+  expect_same_answer<g::pendulum_k1_trapezoidal::scheme>("pendulum cG(1) trapezoidal", 0.05, 400);
+  expect_same_answer<g::pendulum_k2_gauss_2::scheme>("pendulum cG(2) gauss:2", 0.05, 400);
+  expect_same_answer<g::pendulum_k3_gauss_3::scheme>("pendulum cG(3) gauss:3", 0.05, 400);
+  expect_same_answer<g::pendulum_k1_exact::scheme>("pendulum cG(1) exact (26)", 0.05, 400);
+  expect_same_answer<g::pendulum_k1_discrete_gradient::scheme>("pendulum cG(1) (47)", 0.05, 400);
+  expect_same_answer<g::double_pendulum_k1_midpoint::scheme>("double pendulum midpoint", 0.01, 300);
+  expect_same_answer<g::double_pendulum_k1_gauss_3::scheme>("double pendulum cG(1) gauss:3", 0.01, 300);
+  expect_same_answer<g::double_pendulum_k1_discrete_gradient::scheme>("double pendulum (47)", 0.01, 300);
+  expect_same_answer<g::kepler_k2_gauss_2::scheme>("Kepler e = 0.6 cG(2) gauss:2", 0.01, 700);
+  expect_same_answer<g::kepler_k1_discrete_gradient::scheme>("Kepler e = 0.6 (47)", 0.01, 700);
+  expect_same_answer<g::henon_heiles_k1_exact::scheme>("Henon-Heiles cG(1) exact", 0.1, 300);
+  expect_same_answer<g::henon_heiles_k3_exact::scheme>("Henon-Heiles cG(3) exact", 0.1, 300);
+  expect_same_answer<g::central_force_k1_gauss_2::scheme>("central force cG(1) gauss:2", 0.01, 500);
+  expect_same_answer<g::central_force_k1_discrete_gradient::scheme>("central force (47)", 0.01, 500);
+  expect_same_answer<g::fpu_k1_exact::scheme>("FPU cG(1) exact (eliminated)", 0.001, 500);
+  expect_same_answer<g::fpu_k2_gauss_2::scheme>("FPU cG(2) gauss:2 (eliminated)", 0.001, 500);
+  expect_same_answer<g::fpu_k2_gauss_2_full::scheme>("FPU cG(2) gauss:2 (full)", 0.001, 500);
+  expect_same_answer<g::solar_system_k2_gauss_2::scheme>("outer solar system cG(2) gauss:2", 10.0, 2000);
+}
+
+template <class S>
+void expect_energy_kept(const char* name, double h, std::size_t n) {
+  for (const iteration_kind kind : {iteration_kind::newton, iteration_kind::fixed_point,
+                                    iteration_kind::simplified_newton, iteration_kind::automatic}) {
+    const auto r = run<S>(kind, h, n);
+    ASSERT_TRUE(r.result.ok()) << name << " " << tfem::to_string(kind) << ": " << r.result.message();
+    EXPECT_LE(r.max_dH, 1e-13 * std::fmax(1.0, std::fabs(r.H0))) << name << " " << tfem::to_string(kind);
+    std::printf("%-30s %-18s %zu steps of h = %g: max |H_n - H_0| = %.2e\n", name, tfem::to_string(kind), n, h,
+                r.max_dH);
+  }
+}
+
+TEST(Iterations, EnergyConservingSchemesKeepTheirBoundWithEveryIteration) {
+  namespace g = tfem_generated;
+  expect_energy_kept<g::pendulum_k1_exact::scheme>("pendulum exact (26)", 0.01, 10000);
+  expect_energy_kept<g::pendulum_k1_discrete_gradient::scheme>("pendulum (47)", 0.01, 10000);
+  expect_energy_kept<g::double_pendulum_k1_discrete_gradient::scheme>("double pendulum (47)", 0.001, 10000);
+  expect_energy_kept<g::kepler_k1_discrete_gradient::scheme>("Kepler e = 0.6 (47)", 0.01, 10000);
+  expect_energy_kept<g::henon_heiles_k3_exact::scheme>("Henon-Heiles cG(3) exact", 0.1, 10000);
+  expect_energy_kept<g::fpu_k1_exact::scheme>("FPU cG(1) exact", 0.001, 10000);
+}
+
+// The eigenstructure behind simplified Newton in the stage form: a = T diag(lambda) T^-1, with
+// floor(k/2) complex blocks and (k mod 2) real ones.
+template <class S>
+void expect_eigenstructure(int k) {
+  const auto& E = tfem::stage_simplified_newton<S>::eigen();
+  ASSERT_TRUE(E.ok);
+  Eigen::Matrix<std::complex<double>, S::n_quad, S::n_quad> L = decltype(L)::Zero();
+  int complex_blocks = 0, real_blocks = 0;
+  for (int j = 0; j < S::n_quad; ++j) {
+    L(j, j) = E.lambda[j];
+    complex_blocks += E.kind[j] == 1;
+    real_blocks += E.kind[j] == 0;
+  }
+  const auto A = (E.T * L * E.T_inv).eval();
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int m = 0; m < S::n_quad; ++m) {
+      EXPECT_NEAR(A(l, m).real(), S::a[l][m], 1e-14) << "k = " << k;
+      EXPECT_NEAR(A(l, m).imag(), 0.0, 1e-14) << "k = " << k;
+    }
+  EXPECT_EQ(complex_blocks, k / 2);
+  EXPECT_EQ(real_blocks, k % 2);
+}
+
+TEST(Iterations, StageEigenstructureReconstructsTheGaussMatrix) {
+  expect_eigenstructure<tfem_generated::pendulum_k1_gauss_1::scheme>(1);
+  expect_eigenstructure<tfem_generated::pendulum_k2_gauss_2::scheme>(2);
+  expect_eigenstructure<tfem_generated::pendulum_k3_gauss_3::scheme>(3);
+}
+
+// Stiff FPU (omega = 50, h omega = 5): the fixed point cannot converge (its contraction factor
+// grows like (h omega)^2), is reported as such and leaves the state unchanged; automatic falls
+// back to simplified Newton and counts it.
+TEST(Iterations, StiffStepIsReportedByTheFixedPointAndSolvedByAutomatic) {
+  using S = tfem_generated::fpu_k2_gauss_2_full::scheme;
+  const double h = 0.1;
+  tfem::newton_options o;
+  o.iteration = iteration_kind::fixed_point;
+  tfem::cg_stepper<S> fixed({}, o);
+  tfem::cg_stepper<S>::state_type z, z0;
+  S::initial_state(fixed.parameters(), z.data());
+  z0 = z;
+  const auto report = fixed.do_step(z, 0.0, h);
+  EXPECT_EQ(report.status, tfem::newton_status::not_contracting);
+  EXPECT_EQ(report.used, iteration_kind::fixed_point);
+  EXPECT_TRUE((z.array() == z0.array()).all());
+
+  const auto automatic = run<S>(iteration_kind::automatic, h, 200);
+  ASSERT_TRUE(automatic.result.ok()) << automatic.result.message();
+  EXPECT_EQ(automatic.result.steps_by_kind[int(iteration_kind::fixed_point)], 0u);
+  EXPECT_GT(automatic.result.steps_by_kind[int(iteration_kind::simplified_newton)] +
+                automatic.result.steps_by_kind[int(iteration_kind::newton)],
+            0u);
+  EXPECT_EQ(automatic.result.steps, 200u);
+  const auto newton = run<S>(iteration_kind::newton, h, 200);
+  EXPECT_LE((automatic.z - newton.z).template lpNorm<Eigen::Infinity>(), 1e-12 * newton.z.template lpNorm<Eigen::Infinity>());
+}
+
+// Non-stiff steps: automatic uses the fixed point for every step and no Jacobian at all.
+TEST(Iterations, AutomaticUsesTheFixedPointOnNonStiffSteps) {
+  const auto r = run<tfem_generated::kepler_k2_gauss_2::scheme>(iteration_kind::automatic, 0.01, 1000);
+  ASSERT_TRUE(r.result.ok());
+  EXPECT_EQ(r.result.steps_by_kind[int(iteration_kind::fixed_point)], 1000u);
+  EXPECT_EQ(r.result.jacobians, 0u);
+  EXPECT_EQ(r.result.newton_iterations, 0u);
+}
+
+}  // namespace
