@@ -88,15 +88,72 @@ int run_capture(const std::vector<std::string>& argv, std::string& output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
+// The identity lines of the first processor in /proc/cpuinfo; empty if there is none.
+std::string cpuinfo_identity() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, id;
+  static const char* const keys[] = {"vendor_id",       "cpu family",       "model",       "model name", "flags",
+                                     "CPU implementer", "CPU architecture", "CPU variant", "CPU part",   "Features"};
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t") == std::string::npos) {
+      if (!id.empty()) break;  // the end of the first processor's block
+      continue;
+    }
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string key = line.substr(0, colon);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    for (const char* k : keys)
+      if (key == k) id += line + "\n";
+  }
+  return id;
+}
+
+// The host CPU as -march=native sees it, for the cache key: a runner built with
+// -march=native on one machine may die of SIGILL on another that shares the cache
+// (a network home, a copied ~/.cache), so the key must change with the CPU. This reads
+// the first processor's identity lines of /proc/cpuinfo: vendor, family, model and the
+// feature flags on x86 (the flags are what matters: in a VM the model name can be a bare
+// "AMD EPYC", and GCC's -march=native reads the same CPUID bits), implementer, part and
+// Features on ARM. It is one small file read, with no dependence on the compiler; the
+// alternative, the resolved target of `$CXX -march=native -Q --help=target`, costs a
+// compiler start on every `tfem run` (0.27 s measured on the 2-core development machine,
+// under load) and exists only for GCC. Without /proc/cpuinfo (not Linux) the compiler
+// query is the fallback; without either the key holds "unknown", and a cache shared by
+// different CPUs is then unsafe (TFEM_PORTABLE=1 is not). Computed once per process.
+std::string host_cpu_identity(const std::string& cxx) {
+  static const std::string id = [&] {
+    std::string s = cpuinfo_identity();
+    if (!s.empty()) return s;
+    std::string out;
+    if (run_capture({cxx, "-march=native", "-Q", "--help=target"}, out) == 0) return out;
+    return std::string("unknown");
+  }();
+  return id;
+}
+
+// TFEM_PORTABLE set to anything but "" or "0".
+bool portable_requested() {
+  const char* e = std::getenv("TFEM_PORTABLE");
+  return e && *e && std::string(e) != "0";
+}
+
 }  // namespace
 
 compiled_runner build_runner(const std::string& header_text, const std::string& ns, bool verbose) {
   const fs::path rt = runtime_dir();
   const char* cxx_env = std::getenv("CXX");
   const std::string cxx = cxx_env && *cxx_env ? cxx_env : "c++";
-  // -O2 without -march=native: the same trajectory on every x86-64 machine (no FMA contraction).
-  std::vector<std::string> flags = {"-std=c++17", "-O2", "-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR,
-                                    "-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"};
+  // By default -O3 -march=native: the runner is built on the machine it runs on, for that
+  // machine (docs/runner-flags.md: the speed-up, measured). TFEM_PORTABLE=1 restores -O2
+  // without -march=native: the same trajectory on every x86-64 machine (no FMA contraction).
+  const bool portable = portable_requested();
+  const std::vector<std::string> optimisation =
+      portable ? std::vector<std::string>{"-O2"} : std::vector<std::string>{"-O3", "-march=native"};
+  std::vector<std::string> flags = {"-std=c++17"};
+  flags.insert(flags.end(), optimisation.begin(), optimisation.end());
+  flags.insert(flags.end(), {"-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR,
+                             "-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"});
   std::string content = header_text;
   // Every runtime header (sorted, so the key does not depend on directory order) and the
   // runner: a header added to runtime/tfem/ cannot be left out of the key by accident.
@@ -109,6 +166,8 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
   std::string cmdline = cxx;
   for (const auto& f : flags) cmdline += " " + f;
   content += cmdline;
+  // -march=native means a different binary on a different CPU: the CPU is part of the key.
+  if (!portable) content += "\nhost cpu:\n" + host_cpu_identity(cxx);
   char key[17];
   std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a(content)));
 
@@ -121,7 +180,12 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
   }
   fs::create_directories(dir);
   spit(dir / "scheme.hpp", header_text);
-  if (verbose) std::fprintf(stderr, "tfem: compiling %s (once; cached in %s)\n", ns.c_str(), dir.c_str());
+  if (verbose) {
+    std::string shown;
+    for (const auto& f : optimisation) shown += (shown.empty() ? "" : " ") + f;
+    std::fprintf(stderr, "tfem: compiling %s with %s%s (once; cached in %s)\n", ns.c_str(), shown.c_str(),
+                 portable ? " (portable: TFEM_PORTABLE is set)" : "", dir.c_str());
+  }
   const std::string tmp = (dir / ("runner.tmp." + std::to_string(getpid()))).string();
   std::vector<std::string> argv = {cxx};
   argv.insert(argv.end(), flags.begin(), flags.end());
