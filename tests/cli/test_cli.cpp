@@ -60,6 +60,36 @@ TEST(Cli, SecondRunOfTheSameSchemeDoesNotCompileAndIsByteIdentical) {
   EXPECT_EQ(slurp(a + "/trajectory.csv"), slurp(b + "/trajectory.csv"));
 }
 
+// The runner is compiled with -O3 -march=native, for the host CPU, unless TFEM_PORTABLE=1
+// asks for the portable -O2: two different binaries, so two cache entries, and the
+// compile line says which flags. A cache of its own, so that the entries can be counted.
+TEST(Cli, PortableAndNativeRunnersAreCachedSeparatelyAndNamedOnStderr) {
+  const std::string cache = work + "/cache_flags", out = work + "/run_flags";
+  fs::remove_all(cache);
+  const std::string run = " run models/pendulum.toml --k 1 --quadrature midpoint --h 0.1 --T 1 --out " + out;
+  const std::string native_cmd = "env -u TFEM_PORTABLE " + tfem + run, portable_cmd = "TFEM_PORTABLE=1 " + tfem + run;
+  const auto native = tfem_test::run_command(native_cmd, src, cache);
+  ASSERT_EQ(native.code, 0) << native.out;
+  EXPECT_NE(native.out.find("compiling tfem_generated::pendulum_k1_midpoint with -O3 -march=native (once; cached in "),
+            std::string::npos)
+      << native.out;
+  const auto portable = tfem_test::run_command(portable_cmd, src, cache);
+  ASSERT_EQ(portable.code, 0) << portable.out;
+  EXPECT_NE(portable.out.find("compiling tfem_generated::pendulum_k1_midpoint with -O2 (portable"), std::string::npos)
+      << portable.out;
+  EXPECT_EQ(portable.out.find("-march"), std::string::npos) << portable.out;
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path().filename().string());
+  ASSERT_EQ(entries.size(), 2u) << "one cache entry per flag set";
+  for (const auto& e : entries) EXPECT_EQ(e.rfind("pendulum_k1_midpoint-", 0), 0u) << e;
+  // And each is found again: neither compiles a second time.
+  for (const auto& cmd : {native_cmd, portable_cmd}) {
+    const auto again = tfem_test::run_command(cmd, src, cache);
+    ASSERT_EQ(again.code, 0) << again.out;
+    EXPECT_EQ(again.out.find("compiling"), std::string::npos) << cmd << "\n" << again.out;
+  }
+}
+
 // The long-double refinement of (26)/(47) is on by default, said in summary.json, and
 // --no-refinement switches it off. summary.json's max |H_n - H_0| is that of the stored
 // double state, whose own rounding eps |z| |grad H| is a floor for both (pendulum, 2e4
