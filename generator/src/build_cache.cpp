@@ -145,14 +145,15 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
   const char* cxx_env = std::getenv("CXX");
   const std::string cxx = cxx_env && *cxx_env ? cxx_env : "c++";
   // By default -O3 -march=native: the runner is built on the machine it runs on, for that
-  // machine (docs/runner-flags.md: 1.1-1.7x faster steps, measured). TFEM_PORTABLE=1 restores
+  // machine (docs/runner-flags.md: up to 1.5x faster steps, measured). TFEM_PORTABLE=1 restores
   // -O2 without -march=native: the same trajectory on every x86-64 machine (no FMA contraction).
   // -ffp-contract=off: with an FMA unit GCC fuses a*b+c by default (-ffp-contract=fast for
   // GNU C++), which changes the trajectory in the last bits against the portable runner and
-  // against the same stepper compiled into a program (tfem_add_stepper, the tests), none of
-  // which has FMA. Without contraction the five schemes of docs/runner-flags.md gave
-  // bit-identical final states at -O2 generic and at -O3 -march=native, and the steps cost
-  // 0-15% more than with contraction; the speed-up comes from -O3 and the wider vectors.
+  // against the same stepper compiled into a program by this project's CMake
+  // (tfem_add_stepper, the tests: no -march, so no FMA). No test compares those bitwise, but
+  // without contraction the five schemes of docs/runner-flags.md ended on bit-identical
+  // states at -O2 generic and here, for steps 0-15% slower than with contraction: the
+  // speed-up comes from -O3 and the wider vectors, not from FMA.
   const bool portable = portable_requested();
   const std::vector<std::string> optimisation =
       portable ? std::vector<std::string>{"-O2"}
