@@ -1,5 +1,6 @@
 # End-to-end tests of the `tfem` binary. The first run compiles a stepper
-# (~15 s); the cache under the build tree makes later runs immediate.
+# (~15 s); the cache under the build tree makes later runs immediate. The flags test
+# compiles two runners (native and portable), hence the margin of the timeout.
 add_executable(test_cli test_cli.cpp)
 tfem_add_end_to_end_test(test_cli)
-gtest_discover_tests(test_cli PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_cli PROPERTIES TIMEOUT 600)
