@@ -70,9 +70,9 @@ TEST(Cli, PortableAndNativeRunnersAreCachedSeparatelyAndNamedOnStderr) {
   const std::string native_cmd = "env -u TFEM_PORTABLE " + tfem + run, portable_cmd = "TFEM_PORTABLE=1 " + tfem + run;
   const auto native = tfem_test::run_command(native_cmd, src, cache);
   ASSERT_EQ(native.code, 0) << native.out;
-  EXPECT_NE(native.out.find("compiling tfem_generated::pendulum_k1_midpoint with -O3 -march=native (once; cached in "),
-            std::string::npos)
-      << native.out;
+  const std::string native_line =
+      "compiling tfem_generated::pendulum_k1_midpoint with -O3 -march=native -ffp-contract=off (once; cached in ";
+  EXPECT_NE(native.out.find(native_line), std::string::npos) << native.out;
   const auto portable = tfem_test::run_command(portable_cmd, src, cache);
   ASSERT_EQ(portable.code, 0) << portable.out;
   EXPECT_NE(portable.out.find("compiling tfem_generated::pendulum_k1_midpoint with -O2 (portable"), std::string::npos)
