@@ -5,9 +5,13 @@
 #   bash tools/test-sanitized.sh
 # The study, bench and stress programs are not built (TFEM_BUILD_TOOLS=OFF): they hold
 # no tests, and building Boost.Odeint and SUNDIALS drivers under ASan costs minutes.
+# TFEM_LU_TEST_FEW_SIZES: tests/runtime/test_fixed_size_lu.cpp checks fixed_size_lu at
+# a subset of its sizes here (every size is its own unrolled template instances, which
+# compile slowly under the sanitizers); the plain build (tools/test.sh) checks them all.
 # Steppers that `tfem run` compiles during the end-to-end tests are compiled with the
-# runner cache's fixed flags (not sanitized); the same runtime and runner code is also
-# compiled into the sanitized test binaries (test_numerics, tfem_runner_mock).
+# runner cache's own flags (docs/runner-flags.md; not sanitized); the same runtime and
+# runner code is also compiled into the sanitized test binaries (test_numerics,
+# tfem_runner_mock).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
@@ -17,6 +21,7 @@ export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 start=$(date +%s)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" -DTFEM_BUILD_TOOLS=OFF -DTFEM_BUILD_EXAMPLES=ON \
+  -DTFEM_LU_TEST_FEW_SIZES=ON \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
 cmake --build build-asan -j"$(nproc)"
 built=$(date +%s)

@@ -5,6 +5,12 @@ set(TFEM_MOCK_SCHEME_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/mock_pendulum_k1_midpoin
 add_executable(test_runtime test_runtime.cpp test_fixed_size_lu.cpp)
 target_link_libraries(test_runtime PRIVATE tfem_runtime GTest::gtest_main)
 target_compile_options(test_runtime PRIVATE -Wall -Wextra)
+# The sanitized build (tools/test-sanitized.sh) tests fixed_size_lu at fewer sizes: each
+# unrolled size is its own set of template instances, slow to compile under ASan/UBSan.
+option(TFEM_LU_TEST_FEW_SIZES "Test fixed_size_lu at a subset of the sizes (faster to compile)" OFF)
+if(TFEM_LU_TEST_FEW_SIZES)
+  set_property(SOURCE test_fixed_size_lu.cpp APPEND PROPERTY COMPILE_DEFINITIONS TFEM_LU_TEST_FEW_SIZES)
+endif()
 include(GoogleTest)
 gtest_discover_tests(test_runtime)
 

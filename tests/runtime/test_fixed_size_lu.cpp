@@ -51,12 +51,18 @@ void expect_same_as_eigen(unsigned seed, int trials) {
 
 }  // namespace
 
+// TFEM_LU_TEST_FEW_SIZES (the sanitized build, tools/test-sanitized.sh): each unrolled size
+// is its own set of template instances, and under ASan/UBSan they compile slowly, so that
+// build keeps the smallest sizes, both sides of the unrolling limit and one size well past
+// it; the plain build tests every size below.
 TEST(FixedSizeLu, SameFactorsAsEigenPartialPivLu) {
   expect_same_as_eigen<1>(1, 20);
   expect_same_as_eigen<2>(2, 200);
   expect_same_as_eigen<4>(4, 200);
+#ifndef TFEM_LU_TEST_FEW_SIZES
   expect_same_as_eigen<8>(8, 200);
   expect_same_as_eigen<12>(12, 50);
+#endif
   expect_same_as_eigen<16>(16, 50);  // the largest unrolled size
   expect_same_as_eigen<17>(17, 50);  // the smallest with loops
   expect_same_as_eigen<30>(30, 20);
@@ -121,7 +127,9 @@ void expect_non_finite_is_caught() {
 TEST(FixedSizeLu, NonFiniteEntriesNeverGiveAFiniteSolution) {
   expect_non_finite_is_caught<1>();
   expect_non_finite_is_caught<4>();
+#ifndef TFEM_LU_TEST_FEW_SIZES
   expect_non_finite_is_caught<8>();
+#endif
   expect_non_finite_is_caught<20>();
 }
 
