@@ -215,8 +215,9 @@ class cg_stepper {
       const iteration_kind kind = auto_order[level];
       if (!supports(kind)) continue;
       x = x0;
+      // The dearest iteration the header offers runs without the early exit.
       fixed_point_control control;
-      control.max_contraction = auto_max_contraction;
+      control.max_contraction = level < last_auto_level() ? auto_max_contraction : 1.0;
       step_report r = solve_with(kind, z1, state_norm, h, x, lu, have_lu, control);
       r.sweeps += total.sweeps;
       r.iterations += total.iterations;
@@ -266,13 +267,14 @@ class cg_stepper {
         r.used = iteration_kind::simplified_newton;
         r.jacobians = 1;
         if ((r.status = stage_newton_.prepare(parameters_, z1.data(), h)) != newton_status::converged) return r;
-        return stage_newton_.solve(x, state_norm, residual, options_);
+        return stage_newton_.solve(x, state_norm, residual, options_, control.max_contraction);
       } else if constexpr (has_residual_tangent<Scheme>::value) {
         auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
                                     Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
           return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
         };
-        step_report r = frozen_tangent_solve<n_unknowns>(x, state_norm, residual_tangent, residual, options_, lu);
+        step_report r = frozen_tangent_solve<n_unknowns>(x, state_norm, residual_tangent, residual, options_, lu,
+                                                         control.max_contraction);
         have_lu = r.status == newton_status::converged;
         return r;
       }
@@ -294,11 +296,16 @@ class cg_stepper {
 
   static constexpr iteration_kind auto_order[3] = {iteration_kind::fixed_point, iteration_kind::simplified_newton,
                                                    iteration_kind::newton};
-  // Automatic gives up the fixed point when its contraction factor exceeds this: from a
-  // predictor error of ~1e-6 relative the sweeps to round-off are then more than ~25,
-  // dearer than a simplified Newton step for small and moderate systems.
-  static constexpr double auto_max_contraction = 0.35;
+  // Automatic gives up the fixed point (and then simplified Newton) when its mean contraction
+  // factor exceeds this: from a predictor error of ~1e-4 relative the updates to round-off
+  // are then more than ~20, dearer than the next iteration's few (measured on the pendulum
+  // at h = 0.4: 21 fixed-point sweeps or 10.6 simplified-Newton updates against 3.9 Newton
+  // iterations).
+  static constexpr double auto_max_contraction = 0.2;
   static constexpr int min_probe_interval = 16, max_probe_interval = 1024;
+  static constexpr int last_auto_level() {
+    return supports_newton<Scheme>() ? 2 : supports_simplified_newton<Scheme>() ? 1 : 0;
+  }
 
   // Continuing the previous element's polynomial z(alpha) = sum_I M_I(alpha) z_I (43) to
   // the new nodes, alpha_prev = 1 + (h / h_prev) alpha_J: error O(h^{k+1}).

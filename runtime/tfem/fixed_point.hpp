@@ -14,12 +14,10 @@
 namespace tfem {
 
 struct fixed_point_control {
-  // Give up early (status not_contracting) once the observed contraction factor
-  // ||dx_m|| / ||dx_{m-1}|| exceeds this after `probe_sweeps` sweeps; automatic iteration
-  // sets it (e.g. 0.35: then the sweeps to round-off would cost more than a simplified
-  // Newton step), a user's explicit fixed point runs to max_sweeps (limit 1).
+  // Give up early (status not_contracting) once the mean contraction factor of the
+  // increments exceeds this from the fourth sweep on (detail::contracts_too_slowly); the
+  // automatic iteration sets it, a user's explicit fixed point runs on (1: never).
   double max_contraction = 1.0;
-  int probe_sweeps = 3;
 };
 
 // Sweeps x <- Phi(x) from the predictor x until the increment reaches round-off
@@ -67,9 +65,7 @@ step_report fixed_point_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
     if (sweep == 1) first = r;
     stalls = r >= previous ? stalls + 1 : 0;
     if (stalls >= 3 || r > 1e3 * first) break;
-    if (sweep > control.probe_sweeps && control.max_contraction < 1.0 &&
-        std::pow(r / first, 1.0 / double(sweep - 1)) > control.max_contraction)
-      break;
+    if (detail::contracts_too_slowly(r, first, sweep, control.max_contraction)) break;
     previous = r;
     x = phi;
     report.increment_norm = r;

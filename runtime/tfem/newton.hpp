@@ -82,6 +82,12 @@ inline bool reached_roundoff(double inc, double previous, double floor) {
 // pendulum phase off by 1.5e-9 after 2e4 steps). Where that rounding is above 4 eps |x|,
 // the increments stop decreasing there, which ends the iteration too.
 inline double roundoff_floor(double xn) { return 4.0 * DBL_EPSILON * xn; }
+// Whether the mean contraction factor (inc / first)^(1 / (m - 1)) after m >= 4 updates
+// exceeds max_contraction (1: never): the automatic iteration's signal to switch.
+inline bool contracts_too_slowly(double inc, double first, int m, double max_contraction) {
+  if (max_contraction >= 1.0 || m < 4 || !(first > 0)) return false;
+  return std::pow(inc / first, 1.0 / double(m - 1)) > max_contraction;
+}
 }  // namespace detail
 
 // Solves R(x) = 0 starting from x. residual_tangent(x, R, K) and residual(x, R) return 0

@@ -135,8 +135,11 @@ class stage_simplified_newton {
   // Iterates Y <- Y - (I - h a (x) J)^-1 R(Y) from Y (the predictor) with the blocks of
   // prepare(). The convergence test is Newton's (newton_options), at the updated iterate,
   // whose residual is also the start of the next iteration (no extra evaluation).
+  // max_contraction < 1 (automatic iteration): give up (not_contracting) from the third
+  // iteration on if the mean contraction factor of the increments exceeds it.
   template <class ResidualFn>
-  step_report solve(vector& Y, double state_norm, ResidualFn&& residual, const newton_options& options) const {
+  step_report solve(vector& Y, double state_norm, ResidualFn&& residual, const newton_options& options,
+                    double max_contraction = 1.0) const {
     const auto& E = eigen();
     step_report report;
     report.used = iteration_kind::simplified_newton;
@@ -144,7 +147,7 @@ class stage_simplified_newton {
     const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
     vector R;
     if (residual(Y, R) != 0) return fail(report, newton_status::singular_mass_matrix);
-    double previous = INFINITY;
+    double previous = INFINITY, first = INFINITY;
     for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
       report.iterations = iteration;
       // W = (T^-1 (x) I) R: column j = sum_l T^-1_jl R_l.
@@ -178,6 +181,9 @@ class stage_simplified_newton {
           detail::reached_roundoff(report.increment_norm, previous, detail::roundoff_floor(yn)))
         return report;
       if (iteration > 1 && report.increment_norm > previous) return fail(report, newton_status::not_contracting);
+      if (iteration == 1) first = report.increment_norm;
+      if (detail::contracts_too_slowly(report.increment_norm, first, iteration, max_contraction))
+        return fail(report, newton_status::not_contracting);
       previous = report.increment_norm;
     }
     return fail(report, newton_status::max_iterations);
@@ -200,7 +206,8 @@ class stage_simplified_newton {
 template <int N, class ResidualTangentFn, class ResidualFn>
 step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
                                  ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
-                                 const newton_options& options, fixed_size_lu<N>& lu) {
+                                 const newton_options& options, fixed_size_lu<N>& lu,
+                                 double max_contraction = 1.0) {
   using vector = Eigen::Matrix<double, N, 1>;
   using matrix = Eigen::Matrix<double, N, N>;
   vector R = vector::Zero();
@@ -218,7 +225,7 @@ step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_no
   if (!lu.compute(K))
     return fail(R.allFinite() && K.allFinite() ? newton_status::singular_tangent : newton_status::non_finite);
   const double tangent_norm = K.cwiseAbs().rowwise().sum().maxCoeff();
-  double previous = INFINITY;
+  double previous = INFINITY, first = INFINITY;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     report.iterations = iteration;
     const vector dx = lu.solve(R);
@@ -234,6 +241,9 @@ step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_no
         detail::reached_roundoff(report.increment_norm, previous, detail::roundoff_floor(xn)))
       return report;
     if (iteration > 1 && report.increment_norm > previous) return fail(newton_status::not_contracting);
+    if (iteration == 1) first = report.increment_norm;
+    if (detail::contracts_too_slowly(report.increment_norm, first, iteration, max_contraction))
+      return fail(newton_status::not_contracting);
     previous = report.increment_norm;
   }
   return fail(newton_status::max_iterations);

@@ -100,6 +100,7 @@ TEST(CgStepper, MidpointEnergyErrorIsSecondOrder) {
 
 TEST(CgStepper, FailureIsReportedAndLeavesTheStateUnchanged) {
   tfem::newton_options options;
+  options.iteration = tfem::iteration_kind::newton;  // one Newton iteration cannot reach round-off
   options.max_iterations = 1;
   stepper_type stepper(scheme::parameters{}, options);
   const state z0 = initial_state();
@@ -126,6 +127,45 @@ TEST(CgStepper, FailureIsReportedAndLeavesTheStateUnchanged) {
   EXPECT_NE(message.find("t = 1.25"), std::string::npos) << message;
   EXPECT_NE(message.find("step 1"), std::string::npos) << message;
   EXPECT_NE(message.find("after 1 iterations"), std::string::npos) << message;
+}
+
+// The same failure through the fixed point (one sweep allowed): reported as such, and the
+// state is left as it was.
+TEST(CgStepper, FixedPointFailureIsReportedAndLeavesTheStateUnchanged) {
+  tfem::newton_options options;
+  options.iteration = tfem::iteration_kind::fixed_point;
+  options.max_sweeps = 1;
+  stepper_type stepper(scheme::parameters{}, options);
+  const state z0 = initial_state();
+  state z = z0;
+  const auto result = tfem::integrate_n_steps(stepper, z, 0.0, 0.1, 3, ignore);
+  EXPECT_EQ(result.status, tfem::newton_status::not_contracting);
+  EXPECT_EQ(result.last.used, tfem::iteration_kind::fixed_point);
+  EXPECT_EQ(result.last.sweeps, 1);
+  EXPECT_EQ(z, z0);
+  EXPECT_NE(result.message().find("fixed-point iteration did not converge"), std::string::npos) << result.message();
+}
+
+// Every iteration solves the mock's midpoint equations to round-off: the same end state as
+// Newton to a few ulps, and the kind used is reported.
+TEST(CgStepper, EveryIterationGivesNewtonsStep) {
+  const state z0 = initial_state();
+  state reference = z0;
+  tfem::newton_options options;
+  options.iteration = tfem::iteration_kind::newton;
+  ASSERT_EQ(stepper_type(scheme::parameters{}, options).do_step(reference, 0.0, 0.1).status,
+            tfem::newton_status::converged);
+  for (const auto kind : {tfem::iteration_kind::fixed_point, tfem::iteration_kind::simplified_newton,
+                          tfem::iteration_kind::automatic}) {
+    options.iteration = kind;
+    stepper_type stepper(scheme::parameters{}, options);
+    state z = z0;
+    const auto report = stepper.do_step(z, 0.0, 0.1);
+    ASSERT_EQ(report.status, tfem::newton_status::converged) << tfem::to_string(kind);
+    EXPECT_EQ(report.used, kind == tfem::iteration_kind::automatic ? tfem::iteration_kind::fixed_point : kind);
+    EXPECT_LE((z - reference).lpNorm<Eigen::Infinity>(), 8 * 2.2e-16 * reference.lpNorm<Eigen::Infinity>())
+        << tfem::to_string(kind);
+  }
 }
 
 TEST(CgStepper, DoStepDoesNotAllocate) {
