@@ -40,7 +40,7 @@ step_report fixed_point_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
   step_report report;
   report.used = iteration_kind::fixed_point;
   const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
-  double previous = INFINITY, first = INFINITY;
+  double previous = INFINITY, before = INFINITY, first = INFINITY;
   int stalls = 0;
   for (int sweep = 1; sweep <= options.max_sweeps; ++sweep) {
     report.sweeps = sweep;
@@ -57,7 +57,7 @@ step_report fixed_point_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
     const double xn = x.template lpNorm<Eigen::Infinity>();
     const bool small = r <= increment_limit &&
                        r <= options.residual_tol * xn + 64.0 * DBL_EPSILON * (xn + state_norm);
-    if (small && detail::reached_roundoff(r, previous, detail::roundoff_floor(xn))) {
+    if (small && detail::reached_roundoff(r, previous, before, detail::roundoff_floor(xn))) {
       x = phi;
       report.increment_norm = r;
       return report;
@@ -66,6 +66,7 @@ step_report fixed_point_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
     stalls = r >= previous ? stalls + 1 : 0;
     if (stalls >= 3 || r > 1e3 * first) break;
     if (detail::contracts_too_slowly(r, first, sweep, control.max_contraction)) break;
+    before = previous;
     previous = r;
     x = phi;
     report.increment_norm = r;

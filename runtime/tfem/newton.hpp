@@ -64,17 +64,20 @@ struct step_report {
 
 namespace detail {
 // For linearly converging iterations (fixed point, simplified Newton): whether the update
-// `inc` after one of `previous` leaves only round-off. Either it is at the floor, or it no
-// longer decreases (only rounding is left to shuffle), or the remaining error of the next
-// iterate, theta / (1 - theta) inc with the observed rate theta = inc / previous (the
-// estimate RADAU5 uses, Hairer & Wanner II, IV.8), is below the floor. After the first
-// update no rate is known, and only the floor counts.
-inline bool reached_roundoff(double inc, double previous, double floor) {
+// `inc`, after `previous` and `before` (the two updates before it), leaves only round-off.
+// Either it is at the floor, or it no longer decreases (only rounding is left to shuffle),
+// or the remaining error of the next iterate, theta / (1 - theta) inc (the estimate RADAU5
+// uses, Hairer & Wanner II, IV.8), is below the floor. theta is the larger of the last two
+// observed ratios: the iteration matrices h a (x) J have complex eigenvalues, so the
+// increments shrink unevenly and one ratio alone can promise too much (measured: the
+// pendulum cG(2) phase then ended 1.4e-11 off Newton's after 400 steps). With fewer than
+// three updates no rate is known, and only the floor counts.
+inline bool reached_roundoff(double inc, double previous, double before, double floor) {
   if (inc <= floor) return true;
-  if (std::isinf(previous)) return false;  // the first update: no rate observed yet
+  if (std::isinf(before)) return false;
   if (!(inc < previous)) return true;
-  const double theta = inc / previous;
-  return theta * inc <= (1.0 - theta) * floor;
+  const double theta = std::fmax(inc / previous, previous / before);
+  return theta < 1.0 && theta * inc <= (1.0 - theta) * floor;
 }
 // The level of round-off in an update of the unknowns x: 4 eps |x|. Not eps |z_1|: the
 // rounding of the stage values z_1 + x reaches Phi only through h f', a factor h L smaller,

@@ -147,7 +147,7 @@ class stage_simplified_newton {
     const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
     vector R;
     if (residual(Y, R) != 0) return fail(report, newton_status::singular_mass_matrix);
-    double previous = INFINITY, first = INFINITY;
+    double previous = INFINITY, before = INFINITY, first = INFINITY;
     for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
       report.iterations = iteration;
       // W = (T^-1 (x) I) R: column j = sum_l T^-1_jl R_l.
@@ -178,12 +178,13 @@ class stage_simplified_newton {
       const double yn = Y.template lpNorm<Eigen::Infinity>();
       if (report.increment_norm <= increment_limit &&
           detail::residual_accepted(report.residual_norm, yn, state_norm, tangent_norm_, options) &&
-          detail::reached_roundoff(report.increment_norm, previous, detail::roundoff_floor(yn)))
+          detail::reached_roundoff(report.increment_norm, previous, before, detail::roundoff_floor(yn)))
         return report;
       if (iteration > 1 && report.increment_norm > previous) return fail(report, newton_status::not_contracting);
       if (iteration == 1) first = report.increment_norm;
       if (detail::contracts_too_slowly(report.increment_norm, first, iteration, max_contraction))
         return fail(report, newton_status::not_contracting);
+      before = previous;
       previous = report.increment_norm;
     }
     return fail(report, newton_status::max_iterations);
@@ -225,7 +226,7 @@ step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_no
   if (!lu.compute(K))
     return fail(R.allFinite() && K.allFinite() ? newton_status::singular_tangent : newton_status::non_finite);
   const double tangent_norm = K.cwiseAbs().rowwise().sum().maxCoeff();
-  double previous = INFINITY, first = INFINITY;
+  double previous = INFINITY, before = INFINITY, first = INFINITY;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     report.iterations = iteration;
     const vector dx = lu.solve(R);
@@ -238,12 +239,13 @@ step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_no
     const double xn = x.template lpNorm<Eigen::Infinity>();
     if (report.increment_norm <= increment_limit &&
         detail::residual_accepted(report.residual_norm, xn, state_norm, tangent_norm, options) &&
-        detail::reached_roundoff(report.increment_norm, previous, detail::roundoff_floor(xn)))
+        detail::reached_roundoff(report.increment_norm, previous, before, detail::roundoff_floor(xn)))
       return report;
     if (iteration > 1 && report.increment_norm > previous) return fail(newton_status::not_contracting);
     if (iteration == 1) first = report.increment_norm;
     if (detail::contracts_too_slowly(report.increment_norm, first, iteration, max_contraction))
       return fail(newton_status::not_contracting);
+    before = previous;
     previous = report.increment_norm;
   }
   return fail(newton_status::max_iterations);
