@@ -9,6 +9,11 @@
 #include <array>
 #include <cmath>
 
+#include <tfem/forms/shape.hpp>
+#include <tfem/forms/vector_field.hpp>
+#include <tfem/forms/discrete_gradient.hpp>
+#include <tfem/forms/nodal_form.hpp>
+
 namespace tfem_generated::central_force_k1_discrete_gradient {
 
 struct scheme {
@@ -22,6 +27,8 @@ struct scheme {
   static constexpr const char* model_name = "central_force";
   static constexpr const char* quadrature_name = "discrete-gradient";
   static constexpr const char* form = "full";
+  // What the header was generated for: automatic and newton have every member.
+  static constexpr const char* iteration = "automatic";
   // What Newton solves for (docs/generated-interface.md).
   static constexpr const char* unknowns = "nodal increments";
   static constexpr std::array<const char*, n_state> state_names{"r", "theta", "p_r", "p_theta"};
@@ -156,145 +163,37 @@ struct scheme {
   // Monomial coefficients of the trial functions M_1..M_{k+1} (11), ascending powers.
   static constexpr double shape_coefficients[k + 1][k + 1] = {{1.0, -1.0}, {0.0, 1.0}};
   // M_1..M_{k+1} at any alpha (also outside [0, 1]: the Newton predictor extrapolates).
-  static void shape(double alpha, double* M) {
-    for (int J = 0; J <= k; ++J) {
-      double v = shape_coefficients[J][k];
-      for (int i = k - 1; i >= 0; --i) v = v * alpha + shape_coefficients[J][i];
-      M[J] = v;
-    }
-  }
+  static void shape(double alpha, double* M) { tfem::forms::shape<scheme>(alpha, M); }
 
   // f = Jmat grad H = (dH/dp, -dH/dq) (3); used by the runtime's first-step predictor.
   static int vector_field(const parameters& P, const double* z, double* f) {
-    double g[n_state];
-    if (const int fault = gradient(P, z, g)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      f[i] = g[ndof + i];
-      f[ndof + i] = -g[i];
-    }
-    return 0;
+    return tfem::forms::vector_field<scheme>(P, z, f);
   }
 
-  // The nonstandard rule (47) (Gonzalez's discrete gradient), k = 1:
-  //   gbar = grad H(z_m) + c d,  c = (H(z_2) - H(z_1) - grad H(z_m) . d) / |d|^2,  z_m = z_1 + d/2,
-  // so that gbar . d = H(z_2) - H(z_1) (46).
-  // Round-off: the numerator cancels as d -> 0 and carries the rounding of H, eps |H|, so c d
-  // has noise eps |H| / |d|; Newton cannot push the residual below it and the energy error
-  // then grows like a random walk of it (measured: 5e-12 after 1e5 steps of the double
-  // pendulum). The numerator equals d . int_0^1 (grad H(z(alpha)) - grad H(z_m)) d alpha, which
-  // 8-point Gauss evaluates with the rounding of grad H only and, on short intervals, with a
-  // truncation error far below round-off. It is used for steps up to guard_fraction of the
-  // state's scale (1 + |z_1|_inf), the literal quotient with H in long double beyond; the switch
-  // depends on d only, so Newton sees one smooth function on each side.
-  // At d = 0, gbar = grad H(z_m).
-  // Kg (optional, column-major) is the exact derivative d gbar / d d of the rule as evaluated.
-  // T = long double: the runtime's refinement of the converged step (cg_stepper) evaluates the
-  // rule with a 64-bit mantissa; T = double is the Newton iteration, operation for operation.
-  template <class T = double>
-  static int discrete_gradient(const parameters& P, const T* z1, const T* d, T* gbar, T* Kg) {
-    T zm[n_state], z2[n_state], g[n_state], hm[n_state][n_state] = {}, hs[n_hessian > 0 ? n_hessian : 1];
-    T dd = 0.0, gd = 0.0;
-    for (int i = 0; i < n_state; ++i) {
-      zm[i] = z1[i] + 0.5 * d[i];
-      z2[i] = z1[i] + d[i];
-      dd += d[i] * d[i];
-    }
-    const int fault = Kg ? gradient_hessian(P, zm, g, hs) : gradient(P, zm, g);
-    if (fault) return fault;
-    if (Kg)
-      for (int e = 0; e < n_hessian; ++e) hm[hessian_pattern[e][0]][hessian_pattern[e][1]] = hs[e];
-    T hmd[n_state];  // Hess H(z_m) d
-    for (int j = 0; j < n_state; ++j) {
-      gd += g[j] * d[j];
-      T s = 0.0;
-      for (int i = 0; i < n_state; ++i) s += hm[j][i] * d[i];
-      hmd[j] = s;
-    }
-    T num = 0.0, dnum[n_state] = {}, dmax = 0.0, zmax = 0.0;
-    for (int i = 0; i < n_state; ++i) {
-      dmax = std::fmax(dmax, std::fabs(d[i]));
-      zmax = std::fmax(zmax, std::fabs(z1[i]));
-    }
-    const bool small_step = dmax <= guard_fraction * (1.0 + zmax);
-    if (dd > 0.0 && small_step) {
-      for (int l = 0; l < 8; ++l) {
-        T zl[n_state], gl[n_state], hl[n_hessian > 0 ? n_hessian : 1] = {};
-        for (int i = 0; i < n_state; ++i) zl[i] = z1[i] + guard_nodes[l] * d[i];
-        const int fl = Kg ? gradient_hessian(P, zl, gl, hl) : gradient(P, zl, gl);
-        if (fl) return fl;
-        const T w = guard_weights[l];
-        for (int i = 0; i < n_state; ++i) num += w * (gl[i] - g[i]) * d[i];
-        if (Kg) {
-          for (int j = 0; j < n_state; ++j) dnum[j] += w * (gl[j] - g[j]);
-          for (int e = 0; e < n_hessian; ++e)
-            dnum[hessian_pattern[e][0]] += w * guard_nodes[l] * hl[e] * d[hessian_pattern[e][1]];
-        }
-      }
-      for (int j = 0; j < n_state; ++j) dnum[j] -= 0.5 * hmd[j];
-    }
-    if (!small_step) {
-      // H in long double: its rounding eps_ld |H| / |d| in c d stays far below eps |grad H|
-      // (for T = long double, gbar . d = H(z_2) - H(z_1) holds to the rounding of H itself).
-      long double l1[n_state], l2[n_state];
-      for (int i = 0; i < n_state; ++i) {
-        l1[i] = z1[i];
-        l2[i] = static_cast<long double>(z1[i]) + d[i];
-      }
-      num = static_cast<T>(hamiltonian(P, l2) - hamiltonian(P, l1) - static_cast<long double>(gd));
-      if (Kg) {
-        T g2[n_state];
-        if (const int f2 = gradient(P, z2, g2)) return f2;
-        for (int j = 0; j < n_state; ++j) dnum[j] = g2[j] - g[j] - 0.5 * hmd[j];
-      }
-    }
-    const T c = dd > 0.0 ? num / dd : T(0.0);
-    for (int i = 0; i < n_state; ++i) gbar[i] = g[i] + c * d[i];
-    if (Kg) {
-      // d gbar_i / d d_j = 1/2 Hess_ij(z_m) + d_i (dnum_j / |d|^2 - 2 c d_j / |d|^2) + c delta_ij
-      for (int j = 0; j < n_state; ++j) {
-        const T dc = dd > 0.0 ? (dnum[j] - 2.0 * c * d[j]) / dd : 0.0;
-        for (int i = 0; i < n_state; ++i) Kg[j * n_state + i] = 0.5 * hm[i][j] + d[i] * dc + (i == j ? c : 0.0);
-      }
-    }
-    return 0;
-  }
-
-  // Residual of Table V with (47): R = d - h Jmat gbar. T = long double for the refinement.
+  // Residual of Table V with the discrete gradient (47): R = d - h Jmat gbar.
+  // T = long double for the refinement (tfem/forms/discrete_gradient.hpp: the round-off guard).
   template <class T = double>
   static int residual(const parameters& P, const T* z1, const T* d, T h, T* R) {
-    T gbar[n_state];
-    if (const int fault = discrete_gradient<T>(P, z1, d, gbar, nullptr)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      R[i] = d[i] - h * gbar[ndof + i];
-      R[ndof + i] = d[ndof + i] + h * gbar[i];
-    }
-    return 0;
+    return tfem::forms::discrete_gradient_residual<scheme, T>(P, z1, d, h, R);
+  }
+
+  // Phi(d) = h Jmat gbar(z_1, d): R = d - Phi(d) (S = identity).
+  static int fixed_point_map(const parameters& P, const double* z1, const double* d, double h, double* phi) {
+    return tfem::forms::discrete_gradient_fixed_point_map<scheme>(P, z1, d, h, phi);
   }
 
   // Residual and its exact tangent K = Id - h Jmat d gbar / d d (column-major).
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
-    double gbar[n_state], Kg[n_state * n_state];
-    if (const int fault = discrete_gradient(P, z1, d, gbar, Kg)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      R[i] = d[i] - h * gbar[ndof + i];
-      R[ndof + i] = d[ndof + i] + h * gbar[i];
-    }
-    for (int j = 0; j < n_state; ++j)
-      for (int i = 0; i < ndof; ++i) {
-        K[j * n_state + i] = (i == j ? 1.0 : 0.0) - h * Kg[j * n_state + ndof + i];
-        K[j * n_state + ndof + i] = (ndof + i == j ? 1.0 : 0.0) + h * Kg[j * n_state + i];
-      }
-    return 0;
+    return tfem::forms::discrete_gradient_residual_tangent<scheme>(P, z1, d, h, R, K);
   }
 
   // Full form: the unknowns are the nodal increments themselves.
   static int nodes_from_unknowns(const parameters&, const double*, const double* x, double, double* dz) {
-    for (int i = 0; i < n_unknowns; ++i) dz[i] = x[i];
-    return 0;
+    return tfem::forms::nodal_nodes_from_unknowns<scheme>(x, dz);
   }
   static void unknowns_from_nodes(const double* dz, double* x) {
-    for (int i = 0; i < n_unknowns; ++i) x[i] = dz[i];
+    tfem::forms::nodal_unknowns_from_nodes<scheme>(dz, x);
   }
 };
 

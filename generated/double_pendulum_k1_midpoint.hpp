@@ -10,6 +10,10 @@
 #include <array>
 #include <cmath>
 
+#include <tfem/forms/shape.hpp>
+#include <tfem/forms/vector_field.hpp>
+#include <tfem/forms/stage_form.hpp>
+
 namespace tfem_generated::double_pendulum_k1_midpoint {
 
 struct scheme {
@@ -22,6 +26,8 @@ struct scheme {
   static constexpr const char* model_name = "double_pendulum";
   static constexpr const char* quadrature_name = "midpoint";
   static constexpr const char* form = "full";
+  // What the header was generated for: automatic and newton have every member.
+  static constexpr const char* iteration = "automatic";
   // What Newton solves for (docs/generated-interface.md).
   static constexpr const char* unknowns = "stage increments";
   static constexpr std::array<const char*, n_state> state_names{"q1", "q2", "p1", "p2"};
@@ -189,50 +195,21 @@ struct scheme {
   // Monomial coefficients of the trial functions M_1..M_{k+1} (11), ascending powers.
   static constexpr double shape_coefficients[k + 1][k + 1] = {{1.0, -1.0}, {0.0, 1.0}};
   // M_1..M_{k+1} at any alpha (also outside [0, 1]: the Newton predictor extrapolates).
-  static void shape(double alpha, double* M) {
-    for (int J = 0; J <= k; ++J) {
-      double v = shape_coefficients[J][k];
-      for (int i = k - 1; i >= 0; --i) v = v * alpha + shape_coefficients[J][i];
-      M[J] = v;
-    }
-  }
+  static void shape(double alpha, double* M) { tfem::forms::shape<scheme>(alpha, M); }
 
   // f = Jmat grad H = (dH/dp, -dH/dq) (3); used by the runtime's first-step predictor.
   static int vector_field(const parameters& P, const double* z, double* f) {
-    double g[n_state];
-    if (const int fault = gradient(P, z, g)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      f[i] = g[ndof + i];
-      f[ndof + i] = -g[i];
-    }
-    return 0;
+    return tfem::forms::vector_field<scheme>(P, z, f);
   }
 
-  // R_l = Y_l - h sum_m a_lm Jmat grad H(z_1 + Y_m), l = 1..k: (41) times N^T A^-1.
-  // G[m] = grad H at stage m; dq/dt = dH/dp, dp/dt = -dH/dq (3).
-  static void stage_residual(const double* y, double h, const double (*G)[n_state], double* R) {
-    for (int l = 0; l < n_quad; ++l)
-      for (int i = 0; i < ndof; ++i) {
-        double sq = 0.0, sp = 0.0;
-        for (int m = 0; m < n_quad; ++m) {
-          sq += a[l][m] * G[m][ndof + i];
-          sp += a[l][m] * G[m][i];
-        }
-        R[l * n_state + i] = y[l * n_state + i] - h * sq;
-        R[l * n_state + ndof + i] = y[l * n_state + ndof + i] + h * sp;
-      }
-  }
-
-  // Residual in the stage increments y (docs/generated-interface.md).
+  // Residual in the stage increments y: R_l = Y_l - h sum_m a_lm Jmat grad H(z_1 + Y_m).
   static int residual(const parameters& P, const double* z1, const double* y, double h, double* R) {
-    double G[n_quad][n_state];
-    for (int m = 0; m < n_quad; ++m) {
-      double zm[n_state];
-      for (int i = 0; i < n_state; ++i) zm[i] = z1[i] + y[m * n_state + i];
-      if (const int fault = gradient(P, zm, G[m])) return fault;
-    }
-    stage_residual(y, h, G, R);
-    return 0;
+    return tfem::forms::stage_residual<scheme>(P, z1, y, h, R);
+  }
+
+  // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).
+  static int fixed_point_map(const parameters& P, const double* z1, const double* y, double h, double* phi) {
+    return tfem::forms::stage_fixed_point_map<scheme>(P, z1, y, h, phi);
   }
 
   // Residual and its exact tangent (column-major): blocks delta_lm Id - h a_lm Jmat Hess H(z_1 + Y_m),
@@ -240,13 +217,10 @@ struct scheme {
   // zeroing pass, no scatter: see tfem bench --only handwritten).
   static int residual_tangent(const parameters& P, const double* z1, const double* y, double h, double* R,
                               double* K) {
-    double G[n_quad][n_state], hs[n_quad][n_hessian > 0 ? n_hessian : 1], ha[n_quad][n_quad];
-    for (int m = 0; m < n_quad; ++m) {
-      double zm[n_state];
-      for (int i = 0; i < n_state; ++i) zm[i] = z1[i] + y[m * n_state + i];
-      if (const int fault = gradient_hessian(P, zm, G[m], hs[m])) return fault;
-    }
-    stage_residual(y, h, G, R);
+    double G[n_quad][n_state], hs[n_quad][n_hessian > 0 ? n_hessian : 1];
+    if (const int fault = tfem::forms::stage_gradients_hessians<scheme>(P, z1, y, G, hs)) return fault;
+    tfem::forms::stage_residual_from_gradients<scheme>(y, h, G, R);
+    double ha[n_quad][n_quad];
     for (int l = 0; l < n_quad; ++l)
       for (int m = 0; m < n_quad; ++m) ha[l][m] = h * a[l][m];
     K[0] = 1.0 - ha[0][0] * hs[0][2];
@@ -268,24 +242,12 @@ struct scheme {
     return 0;
   }
 
-  // Stage form: d_J = sum_l D_Jl Y_l.
+  // Stage form: d_J = sum_l D_Jl Y_l, and Y_l = sum_J N_Jl d_J (e.g. of a predictor's d).
   static int nodes_from_unknowns(const parameters&, const double*, const double* y, double, double* dz) {
-    for (int J = 0; J < k; ++J)
-      for (int i = 0; i < n_state; ++i) {
-        double s = 0.0;
-        for (int l = 0; l < n_quad; ++l) s += D[J][l] * y[l * n_state + i];
-        dz[J * n_state + i] = s;
-      }
-    return 0;
+    return tfem::forms::stage_nodes_from_unknowns<scheme>(y, dz);
   }
-  // Y_l = sum_J N_Jl d_J, e.g. of a predictor's nodal increments.
   static void unknowns_from_nodes(const double* dz, double* y) {
-    for (int l = 0; l < n_quad; ++l)
-      for (int i = 0; i < n_state; ++i) {
-        double s = 0.0;
-        for (int J = 0; J < k; ++J) s += N[J][l] * dz[J * n_state + i];
-        y[l * n_state + i] = s;
-      }
+    tfem::forms::stage_unknowns_from_nodes<scheme>(dz, y);
   }
 };
 

@@ -11,6 +11,10 @@
 
 #include <Eigen/Dense>
 
+#include <tfem/forms/shape.hpp>
+#include <tfem/forms/vector_field.hpp>
+#include <tfem/forms/eliminated_form.hpp>
+
 namespace tfem_generated::fpu_k1_exact {
 
 struct scheme {
@@ -23,6 +27,8 @@ struct scheme {
   static constexpr const char* model_name = "fpu";
   static constexpr const char* quadrature_name = "exact";
   static constexpr const char* form = "eliminated";
+  // What the header was generated for: automatic and newton have every member.
+  static constexpr const char* iteration = "automatic";
   // What Newton solves for (docs/generated-interface.md).
   static constexpr const char* unknowns = "q increments";
   static constexpr std::array<const char*, n_state> state_names{"q1", "q2", "q3", "q4", "q5", "q6", "p1", "p2", "p3", "p4", "p5", "p6"};
@@ -38,6 +44,8 @@ struct scheme {
   //   R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1 + h sum_l W_Il dV/dq(q(xi_l))   (Tables II-IV: R1, K1)
   //   p_J - p_1 = (1/h) M sum_L G_JL Dq_L + g1_J p_1                           (momentum updates)
   static constexpr double E[k][k] = {{2.0}};
+  // Einv = E^-1 (exact rationals): the fixed-point map's S = h (E^-1 (x) M^-1).
+  static constexpr double Einv[k][k] = {{(1.0 / 2)}};
   static constexpr double e[k] = {-2.0};
   static constexpr double G[k][k] = {{2.0}};
   static constexpr double g1[k] = {-2.0};
@@ -266,6 +274,55 @@ struct scheme {
     f[5] = -(t_7 - 4.0 * ((q6 * q6) * q6));
   }
 
+  // M^-1 of the constant mass matrix (derived symbolically by the generator); returns 1
+  // if M is not positive definite (Sylvester's criterion).
+  static int mass_matrix_inverse([[maybe_unused]] const parameters& P, double (&Mi)[ndof][ndof]) {
+    const double minor0_ = 1.0;
+    const double minor1_ = 1.0;
+    const double minor2_ = 1.0;
+    const double minor3_ = 1.0;
+    const double minor4_ = 1.0;
+    const double minor5_ = 1.0;
+    if (!(minor0_ > 0 && minor1_ > 0 && minor2_ > 0 && minor3_ > 0 && minor4_ > 0 && minor5_ > 0)) return 1;
+    Mi[0][0] = 1.0;
+    Mi[0][1] = 0.0;
+    Mi[0][2] = 0.0;
+    Mi[0][3] = 0.0;
+    Mi[0][4] = 0.0;
+    Mi[0][5] = 0.0;
+    Mi[1][0] = 0.0;
+    Mi[1][1] = 1.0;
+    Mi[1][2] = 0.0;
+    Mi[1][3] = 0.0;
+    Mi[1][4] = 0.0;
+    Mi[1][5] = 0.0;
+    Mi[2][0] = 0.0;
+    Mi[2][1] = 0.0;
+    Mi[2][2] = 1.0;
+    Mi[2][3] = 0.0;
+    Mi[2][4] = 0.0;
+    Mi[2][5] = 0.0;
+    Mi[3][0] = 0.0;
+    Mi[3][1] = 0.0;
+    Mi[3][2] = 0.0;
+    Mi[3][3] = 1.0;
+    Mi[3][4] = 0.0;
+    Mi[3][5] = 0.0;
+    Mi[4][0] = 0.0;
+    Mi[4][1] = 0.0;
+    Mi[4][2] = 0.0;
+    Mi[4][3] = 0.0;
+    Mi[4][4] = 1.0;
+    Mi[4][5] = 0.0;
+    Mi[5][0] = 0.0;
+    Mi[5][1] = 0.0;
+    Mi[5][2] = 0.0;
+    Mi[5][3] = 0.0;
+    Mi[5][4] = 0.0;
+    Mi[5][5] = 1.0;
+    return 0;
+  }
+
   // Structurally nonzero entries of d2V/dq2; only these are computed and assembled.
   static constexpr int n_force_jacobian = 16;
   static constexpr std::array<std::array<int, 2>, n_force_jacobian> force_jacobian_pattern{{{0, 0}, {0, 1}, {1, 0}, {1, 1}, {1, 2}, {2, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {3, 4}, {4, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}}};
@@ -357,114 +414,38 @@ struct scheme {
   // Monomial coefficients of the trial functions M_1..M_{k+1} (11), ascending powers.
   static constexpr double shape_coefficients[k + 1][k + 1] = {{1.0, -1.0}, {0.0, 1.0}};
   // M_1..M_{k+1} at any alpha (also outside [0, 1]: the Newton predictor extrapolates).
-  static void shape(double alpha, double* M) {
-    for (int J = 0; J <= k; ++J) {
-      double v = shape_coefficients[J][k];
-      for (int i = k - 1; i >= 0; --i) v = v * alpha + shape_coefficients[J][i];
-      M[J] = v;
-    }
-  }
+  static void shape(double alpha, double* M) { tfem::forms::shape<scheme>(alpha, M); }
 
   // f = Jmat grad H = (dH/dp, -dH/dq) (3); used by the runtime's first-step predictor.
   static int vector_field(const parameters& P, const double* z, double* f) {
-    double g[n_state];
-    if (const int fault = gradient(P, z, g)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      f[i] = g[ndof + i];
-      f[ndof + i] = -g[i];
-    }
-    return 0;
-  }
-
-  // q(xi_l) = q_1 + sum_J N_Jl Dq_J.
-  static void stage_value(int l, const double* z1, const double* x, double* ql) {
-    for (int i = 0; i < ndof; ++i) {
-      double s = 0.0;
-      for (int J = 0; J < k; ++J) s += N[J][l] * x[J * ndof + i];
-      ql[i] = z1[i] + s;
-    }
-  }
-
-  // R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1: the linear part (R1 + K1 q^ of Tables II-IV).
-  static void residual_start(const parameters& P, const double* z1, const double* x, double h, double* R,
-                             double (&Mc)[ndof][ndof]) {
-    mass_matrix(P, Mc);
-    for (int I = 0; I < k; ++I)
-      for (int i = 0; i < ndof; ++i) {
-        double s = 0.0;
-        for (int J = 0; J < k; ++J) {
-          double mx = 0.0;
-          for (int j = 0; j < ndof; ++j) mx += Mc[i][j] * x[J * ndof + j];
-          s += E[I][J] * mx;
-        }
-        R[I * ndof + i] = s / h + e[I] * z1[ndof + i];
-      }
+    return tfem::forms::vector_field<scheme>(P, z, f);
   }
 
   // Residual of the eliminated system (Tables II-IV, (a)) in the unknowns x = (Dq_2, ..., Dq_{k+1}).
   static int residual(const parameters& P, const double* z1, const double* x, double h, double* R) {
-    double Mc[ndof][ndof];
-    residual_start(P, z1, x, h, R, Mc);
-    for (int l = 0; l < n_quad; ++l) {
-      double ql[ndof], f[ndof];
-      stage_value(l, z1, x, ql);
-      force(P, ql, f);
-      for (int I = 0; I < k; ++I)
-        for (int i = 0; i < ndof; ++i) R[I * ndof + i] += h * W[I][l] * f[i];
-    }
-    return 0;
+    return tfem::forms::eliminated_residual<scheme>(P, z1, x, h, R);
+  }
+
+  // Phi(x) = -h (E^-1 (x) M^-1)(e_I p_1 + h sum_l W_Il dV/dq(q(xi_l))):
+  // x - Phi(x) = h (E^-1 (x) M^-1) R(x). Returns 1 if M is not positive definite.
+  static int fixed_point_map(const parameters& P, const double* z1, const double* x, double h, double* phi) {
+    return tfem::forms::eliminated_fixed_point_map<scheme>(P, z1, x, h, phi);
   }
 
   // Residual and exact tangent (Tables II-IV, (b)): K = K1 + h sum_l W_Il N_Jl d2V/dq2 (column-major).
   static int residual_tangent(const parameters& P, const double* z1, const double* x, double h, double* R,
                               double* K) {
-    double Mc[ndof][ndof];
-    residual_start(P, z1, x, h, R, Mc);
-    for (int I = 0; I < k; ++I)
-      for (int J = 0; J < k; ++J)
-        for (int i = 0; i < ndof; ++i)
-          for (int j = 0; j < ndof; ++j) K[(J * ndof + j) * n_unknowns + I * ndof + i] = E[I][J] * Mc[i][j] / h;
-    for (int l = 0; l < n_quad; ++l) {
-      double ql[ndof], f[ndof], hv[n_force_jacobian > 0 ? n_force_jacobian : 1];
-      stage_value(l, z1, x, ql);
-      force_jacobian(P, ql, f, hv);
-      for (int I = 0; I < k; ++I)
-        for (int i = 0; i < ndof; ++i) R[I * ndof + i] += h * W[I][l] * f[i];
-      for (int e = 0; e < n_force_jacobian; ++e) {
-        const int a = force_jacobian_pattern[e][0], b = force_jacobian_pattern[e][1];
-        for (int I = 0; I < k; ++I)
-          for (int J = 0; J < k; ++J) K[(J * ndof + b) * n_unknowns + I * ndof + a] += h * W[I][l] * N[J][l] * hv[e];
-      }
-    }
-    return 0;
+    return tfem::forms::eliminated_residual_tangent<scheme>(P, z1, x, h, R, K);
   }
 
   // Nodal increments dz_J = z_J - z_1 (J = 2..k+1, layout dz[(J-2)*n_state + i]) from the
   // unknowns x = (Dq_2, ..., Dq_{k+1}): the momentum updates of Tables II-IV, (c).
   static int nodes_from_unknowns(const parameters& P, const double* z1, const double* x, double h, double* dz) {
-    double Mc[ndof][ndof];
-    mass_matrix(P, Mc);
-    double Mx[k][ndof];
-    for (int L = 0; L < k; ++L)
-      for (int i = 0; i < ndof; ++i) {
-        double s = 0.0;
-        for (int j = 0; j < ndof; ++j) s += Mc[i][j] * x[L * ndof + j];
-        Mx[L][i] = s;
-      }
-    for (int J = 0; J < k; ++J)
-      for (int i = 0; i < ndof; ++i) {
-        double s = 0.0;
-        for (int L = 0; L < k; ++L) s += G[J][L] * Mx[L][i];
-        dz[J * n_state + i] = x[J * ndof + i];
-        dz[J * n_state + ndof + i] = s / h + g1[J] * z1[ndof + i];
-      }
-    return 0;
+    return tfem::forms::eliminated_nodes_from_unknowns<scheme>(P, z1, x, h, dz);
   }
-
   // The unknowns (the q increments) of given nodal increments, e.g. a predictor's.
   static void unknowns_from_nodes(const double* dz, double* x) {
-    for (int J = 0; J < k; ++J)
-      for (int i = 0; i < ndof; ++i) x[J * ndof + i] = dz[J * n_state + i];
+    tfem::forms::eliminated_unknowns_from_nodes<scheme>(dz, x);
   }
 };
 

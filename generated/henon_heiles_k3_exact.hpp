@@ -9,6 +9,10 @@
 #include <array>
 #include <cmath>
 
+#include <tfem/forms/shape.hpp>
+#include <tfem/forms/vector_field.hpp>
+#include <tfem/forms/nodal_form.hpp>
+
 namespace tfem_generated::henon_heiles_k3_exact {
 
 struct scheme {
@@ -21,6 +25,8 @@ struct scheme {
   static constexpr const char* model_name = "henon_heiles";
   static constexpr const char* quadrature_name = "exact";
   static constexpr const char* form = "full";
+  // What the header was generated for: automatic and newton have every member.
+  static constexpr const char* iteration = "automatic";
   // What Newton solves for (docs/generated-interface.md).
   static constexpr const char* unknowns = "nodal increments";
   static constexpr std::array<const char*, n_state> state_names{"q1", "q2", "p1", "p2"};
@@ -34,6 +40,8 @@ struct scheme {
 
   // A_IJ = int_0^1 M~_I M'_J d alpha, J = 2..k+1 (exact rationals).
   static constexpr double A[k][k] = {{(33.0 / 40), (-3.0 / 40), (-7.0 / 120)}, {(-9.0 / 10), (9.0 / 10), (11.0 / 30)}, {(3.0 / 40), (-33.0 / 40), (83.0 / 120)}};
+  // Ainv = A^-1 (exact rationals): the fixed-point map's S = A^-1 (x) Id.
+  static constexpr double Ainv[k][k] = {{(37.0 / 27), (4.0 / 27), (1.0 / 27)}, {(26.0 / 27), (23.0 / 27), (-10.0 / 27)}, {1.0, 1.0, 1.0}};
   // Quadrature gauss:5, nodes xi_l = 0.046910077030668004, 0.23076534494715845, 0.5, 0.7692346550528415, 0.953089922969332 (rounded from 60 digits).
   // W_Il = w_l M~_I(xi_l): weighted test functions at the quadrature nodes.
   static constexpr double W[k][n_quad] = {{0.10231342560418688, 0.09912621227903125, 0.0, -0.02973721272126584, -0.005035758495285615}, {0.021185775419193285, 0.16992533569191784, 0.28444444444444444, 0.16992533569191784, 0.021185775419193285}, {-0.005035758495285615, -0.02973721272126584, 0.0, 0.09912621227903125, 0.10231342560418688}};
@@ -115,82 +123,30 @@ struct scheme {
   // Monomial coefficients of the trial functions M_1..M_{k+1} (11), ascending powers.
   static constexpr double shape_coefficients[k + 1][k + 1] = {{1.0, (-11.0 / 2), 9.0, (-9.0 / 2)}, {0.0, 9.0, (-45.0 / 2), (27.0 / 2)}, {0.0, (-9.0 / 2), 18.0, (-27.0 / 2)}, {0.0, 1.0, (-9.0 / 2), (9.0 / 2)}};
   // M_1..M_{k+1} at any alpha (also outside [0, 1]: the Newton predictor extrapolates).
-  static void shape(double alpha, double* M) {
-    for (int J = 0; J <= k; ++J) {
-      double v = shape_coefficients[J][k];
-      for (int i = k - 1; i >= 0; --i) v = v * alpha + shape_coefficients[J][i];
-      M[J] = v;
-    }
-  }
+  static void shape(double alpha, double* M) { tfem::forms::shape<scheme>(alpha, M); }
 
   // f = Jmat grad H = (dH/dp, -dH/dq) (3); used by the runtime's first-step predictor.
   static int vector_field(const parameters& P, const double* z, double* f) {
-    double g[n_state];
-    if (const int fault = gradient(P, z, g)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      f[i] = g[ndof + i];
-      f[ndof + i] = -g[i];
-    }
-    return 0;
+    return tfem::forms::vector_field<scheme>(P, z, f);
   }
 
-  // z(xi_l) = z_1 + sum_J N_Jl d_J.
-  static void stage_value(int l, const double* z1, const double* d, double* zl) {
-    for (int i = 0; i < n_state; ++i) {
-      double s = 0.0;
-      for (int J = 0; J < k; ++J) s += N[J][l] * d[J * n_state + i];
-      zl[i] = z1[i] + s;
-    }
-  }
-
-  // R_I = sum_J A_IJ d_J, the derivative term of (41).
-  static void residual_start(const double* d, double* R) {
-    for (int I = 0; I < k; ++I)
-      for (int i = 0; i < n_state; ++i) {
-        double s = 0.0;
-        for (int J = 0; J < k; ++J) s += A[I][J] * d[J * n_state + i];
-        R[I * n_state + i] = s;
-      }
-  }
-
-  // R_I -= h W_Il Jmat grad H: dq/dt = dH/dp, dp/dt = -dH/dq (3).
-  static void residual_add_force(int l, double h, const double* g, double* R) {
-    for (int I = 0; I < k; ++I) {
-      const double c = h * W[I][l];
-      for (int i = 0; i < ndof; ++i) {
-        R[I * n_state + i] -= c * g[ndof + i];
-        R[I * n_state + ndof + i] += c * g[i];
-      }
-    }
-  }
-
-  // Residual of (41) in the increments d (docs/generated-interface.md).
+  // Residual of (41) in the increments d: R_I = sum_J A_IJ d_J - h sum_l W_Il Jmat grad H(z(xi_l)).
   static int residual(const parameters& P, const double* z1, const double* d, double h, double* R) {
-    residual_start(d, R);
-    for (int l = 0; l < n_quad; ++l) {
-      double zl[n_state], g[n_state];
-      stage_value(l, z1, d, zl);
-      if (const int fault = gradient(P, zl, g)) return fault;
-      residual_add_force(l, h, g, R);
-    }
-    return 0;
+    return tfem::forms::nodal_residual<scheme>(P, z1, d, h, R);
   }
 
-  // Residual and its exact tangent dR/dd (column-major): A (x) Id - h sum_l W_Il N_Jl Jmat Hess H.
-  // The generator writes one assignment per entry of K, with the structurally zero
-  // Hessian entries left out and W_Il N_Jl folded into the literals: no zeroing pass, no
-  // scatter, no read-modify-write of K (measured against a hand-written Gauss2: the loop
-  // version of this assembly cost 1.4-1.5x per step, tfem bench --only handwritten).
+  // Phi(d) = (A^-1 (x) Id) h sum_l W_Il Jmat grad H(z(xi_l)): d - Phi(d) = (A^-1 (x) Id) R(d).
+  static int fixed_point_map(const parameters& P, const double* z1, const double* d, double h, double* phi) {
+    return tfem::forms::nodal_fixed_point_map<scheme>(P, z1, d, h, phi);
+  }
+
+  // Residual and its exact tangent dR/dd (column-major): A (x) Id - h sum_l W_Il N_Jl Jmat Hess H,
+  // one assignment per entry with the structurally zero Hessian entries left out and
+  // W_Il N_Jl folded into the literals (no zeroing pass, no scatter, no read-modify-write).
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
-    residual_start(d, R);
-    double zl[n_state], g[n_state], v[n_quad][n_hessian > 0 ? n_hessian : 1];
-    for (int l = 0; l < n_quad; ++l) {
-      stage_value(l, z1, d, zl);
-      if (const int fault = gradient_hessian(P, zl, g, v[l])) return fault;
-      residual_add_force(l, h, g, R);
-      for (int e = 0; e < n_hessian; ++e) v[l][e] *= h;  // v = h Hess H(z(xi_l)), pattern entries
-    }
+    double v[n_quad][n_hessian > 0 ? n_hessian : 1];  // v = h Hess H(z(xi_l)), pattern entries
+    if (const int fault = tfem::forms::nodal_residual_hessians<scheme>(P, z1, d, h, R, v)) return fault;
     K[0] = (33.0 / 40);
     K[1] = 0.0;
     K[2] = 0.03827256517090204 * v[0][0] + 0.10354756653057587 * v[1][0] + 0.007309291749455938 * v[3][0] + 0.0008705765490661535 * v[4][0];
@@ -340,11 +296,10 @@ struct scheme {
 
   // Full form: the unknowns are the nodal increments themselves.
   static int nodes_from_unknowns(const parameters&, const double*, const double* x, double, double* dz) {
-    for (int i = 0; i < n_unknowns; ++i) dz[i] = x[i];
-    return 0;
+    return tfem::forms::nodal_nodes_from_unknowns<scheme>(x, dz);
   }
   static void unknowns_from_nodes(const double* dz, double* x) {
-    for (int i = 0; i < n_unknowns; ++i) x[i] = dz[i];
+    tfem::forms::nodal_unknowns_from_nodes<scheme>(dz, x);
   }
 };
 

@@ -9,6 +9,11 @@
 #include <array>
 #include <cmath>
 
+#include <tfem/forms/shape.hpp>
+#include <tfem/forms/vector_field.hpp>
+#include <tfem/forms/divided_difference.hpp>
+#include <tfem/forms/nodal_form.hpp>
+
 namespace tfem_generated::pendulum_k1_exact {
 
 struct scheme {
@@ -22,6 +27,8 @@ struct scheme {
   static constexpr const char* model_name = "pendulum";
   static constexpr const char* quadrature_name = "exact";
   static constexpr const char* form = "full";
+  // What the header was generated for: automatic and newton have every member.
+  static constexpr const char* iteration = "automatic";
   // What Newton solves for (docs/generated-interface.md).
   static constexpr const char* unknowns = "nodal increments";
   static constexpr std::array<const char*, n_state> state_names{"q", "p"};
@@ -98,97 +105,37 @@ struct scheme {
   // Monomial coefficients of the trial functions M_1..M_{k+1} (11), ascending powers.
   static constexpr double shape_coefficients[k + 1][k + 1] = {{1.0, -1.0}, {0.0, 1.0}};
   // M_1..M_{k+1} at any alpha (also outside [0, 1]: the Newton predictor extrapolates).
-  static void shape(double alpha, double* M) {
-    for (int J = 0; J <= k; ++J) {
-      double v = shape_coefficients[J][k];
-      for (int i = k - 1; i >= 0; --i) v = v * alpha + shape_coefficients[J][i];
-      M[J] = v;
-    }
-  }
+  static void shape(double alpha, double* M) { tfem::forms::shape<scheme>(alpha, M); }
 
   // f = Jmat grad H = (dH/dp, -dH/dq) (3); used by the runtime's first-step predictor.
   static int vector_field(const parameters& P, const double* z, double* f) {
-    double g[n_state];
-    if (const int fault = gradient(P, z, g)) return fault;
-    for (int i = 0; i < ndof; ++i) {
-      f[i] = g[ndof + i];
-      f[ndof + i] = -g[i];
-    }
-    return 0;
+    return tfem::forms::vector_field<scheme>(P, z, f);
   }
 
-  // Exact integrals for one degree of freedom, k = 1 and a separable H = T(p) + V(q): the
-  // divided differences (26), int_0^1 dH/dq = (H(q2, p) - H(q1, p)) / (q2 - q1) (any p, as H is
-  // separable), and likewise in p.
-  // Round-off: the quotient carries the rounding of H, eps |H| / |q2 - q1|, into the force;
-  // Newton then cannot make the residual smaller than that noise, and the energy error of the
-  // run grows like a random walk of it (measured: 3e-13 after 1e5 steps of the pendulum). The
-  // same integral int_0^1 dH/dz_c taken with 8-point Gauss (exact to degree 15) has only the
-  // rounding of grad H, and its truncation error is far below round-off on short intervals. So
-  // the Gauss value is used for steps up to guard_fraction of the coordinate's scale
-  // (1 + |z_c|), the quotient (in long double) beyond. The switch depends on the step only, not
-  // on rounded values of H, so Newton sees one smooth function on each side of it.
-  // `slope` is the derivative of the value with respect to the end point (the exact tangent).
-  // T = long double: the runtime's refinement of the converged step (cg_stepper); T = double
-  // is the Newton iteration, operation for operation.
-  template <class T = double>
-  static void divided_difference(const parameters& P, const T* za, int c, T delta, T& value, T& slope) {
-    const int cc = hessian_index(c, c);
-    T g[n_state], hs[n_hessian > 0 ? n_hessian : 1];
-    value = 0.0;
-    slope = 0.0;
-    for (int l = 0; l < 8; ++l) {
-      T z[n_state] = {za[0], za[1]};
-      z[c] += guard_nodes[l] * delta;
-      gradient_hessian(P, z, g, hs);
-      value += guard_weights[l] * g[c];
-      if (cc >= 0) slope += guard_weights[l] * guard_nodes[l] * hs[cc];
-    }
-    if (std::fabs(delta) <= guard_fraction * (1.0 + std::fabs(za[c]))) return;
-    // Longer steps: the quotient itself, with H in long double so that its rounding
-    // (eps_ld |H| / |delta|, eps_ld = 5.4e-20) stays far below one ulp of the force.
-    long double la[n_state] = {za[0], za[1]}, lb[n_state] = {za[0], za[1]};
-    lb[c] += delta;
-    T zb[n_state] = {za[0], za[1]};
-    zb[c] += delta;
-    value = static_cast<T>((hamiltonian(P, lb) - hamiltonian(P, la)) / delta);
-    gradient(P, zb, g);
-    slope = (g[c] - value) / delta;
-  }
-
-  // Residual (25)/(28): R = d - h Jmat (DD_q, DD_p). T = long double for the refinement.
+  // Residual (25)/(28) with the divided differences (26): R = d - h Jmat (DD_q, DD_p).
+  // T = long double for the refinement (tfem/forms/divided_difference.hpp: the round-off guard).
   template <class T = double>
   static int residual(const parameters& P, const T* z1, const T* d, T h, T* R) {
-    T ddq, ddp, sq, sp;
-    divided_difference(P, z1, 0, d[0], ddq, sq);
-    divided_difference(P, z1, 1, d[1], ddp, sp);
-    R[0] = d[0] - h * ddp;
-    R[1] = d[1] + h * ddq;
-    return 0;
+    return tfem::forms::divided_difference_residual<scheme, T>(P, z1, d, h, R);
+  }
+
+  // Phi(d) = h Jmat (DD_q, DD_p): R = d - Phi(d) (S = identity).
+  static int fixed_point_map(const parameters& P, const double* z1, const double* d, double h, double* phi) {
+    return tfem::forms::divided_difference_fixed_point_map<scheme>(P, z1, d, h, phi);
   }
 
   // Residual and its exact tangent (column-major).
   static int residual_tangent(const parameters& P, const double* z1, const double* d, double h, double* R,
                               double* K) {
-    double ddq, ddp, sq, sp;
-    divided_difference(P, z1, 0, d[0], ddq, sq);
-    divided_difference(P, z1, 1, d[1], ddp, sp);
-    R[0] = d[0] - h * ddp;
-    R[1] = d[1] + h * ddq;
-    K[0] = 1.0;
-    K[1] = h * sq;
-    K[2] = -h * sp;
-    K[3] = 1.0;
-    return 0;
+    return tfem::forms::divided_difference_residual_tangent<scheme>(P, z1, d, h, R, K);
   }
 
   // Full form: the unknowns are the nodal increments themselves.
   static int nodes_from_unknowns(const parameters&, const double*, const double* x, double, double* dz) {
-    for (int i = 0; i < n_unknowns; ++i) dz[i] = x[i];
-    return 0;
+    return tfem::forms::nodal_nodes_from_unknowns<scheme>(x, dz);
   }
   static void unknowns_from_nodes(const double* dz, double* x) {
-    for (int i = 0; i < n_unknowns; ++i) x[i] = dz[i];
+    tfem::forms::nodal_unknowns_from_nodes<scheme>(dz, x);
   }
 };
 

@@ -8,6 +8,9 @@ add_library(tfem_generator STATIC
   src/scheme.cpp
   src/cse.cpp
   src/emit.cpp
+  src/emit_kernels.cpp
+  src/emit_forms.cpp
+  src/emit_tangent.cpp
   src/plan.cpp
   src/pipeline.cpp)
 target_include_directories(tfem_generator PUBLIC src)

@@ -1,5 +1,8 @@
 // Stage 4 of the generator: print one self-contained C++ header per
-// (model, k, quadrature), following docs/generated-interface.md.
+// (model, k, quadrature), following docs/generated-interface.md. The header holds the
+// tables and the model's kernels (CSE'd expressions, unrolled tangent assemblies); the
+// model-independent loops of each form live in the runtime (runtime/tfem/forms/) and
+// the header's members delegate to them.
 #pragma once
 #include <string>
 
@@ -11,13 +14,35 @@ namespace tfem {
 
 constexpr const char* generator_version = "0.1.0";
 
+// Which iteration the header serves: only what it uses is emitted.
+//  - fixed_point: fixed_point_map and the residual, with gradients / forces only (no
+//    gradient_hessian, hessian_pattern, force_jacobian or residual_tangent);
+//  - simplified_newton: as newton, but the stage form has no residual_tangent (the runtime
+//    builds I - h a (x) J from gradient_hessian at z_1 and the table a); the other forms
+//    keep residual_tangent (the runtime freezes the full tangent per step);
+//  - newton and automatic: everything.
+enum class emitted_iteration { automatic, fixed_point, simplified_newton, newton };
+
+// "automatic", "fixed-point", "simplified-newton", "newton" (the header's `iteration`).
+std::string iteration_name(emitted_iteration it);
+// The inverse of iteration_name; throws std::invalid_argument naming the accepted values.
+emitted_iteration parse_iteration(const std::string& name);
+
+// Systems with more Newton unknowns than this get a loop-based tangent assembly instead
+// of one assignment per entry of K (whose compile time grows as n_unknowns^2).
+constexpr int max_unrolled_unknowns = 64;
+
 struct emit_options {
   std::string source_label;  // how the banner names the model file (e.g. "models/pendulum.toml")
+  emitted_iteration iteration = emitted_iteration::automatic;
+  int max_unrolled_unknowns = tfem::max_unrolled_unknowns;
 };
 
-// The namespace of a scheme: tfem_generated::<model>_k<K>_<quadrature id>.
+// The namespace of a scheme: tfem_generated::<model>_k<K>_<quadrature id>, with
+// _<iteration> appended for an iteration other than automatic.
 std::string scheme_namespace(const derived_model& m, const scheme_tables& s);
-std::string scheme_namespace(const derived_model& m, const scheme_plan& p);
+std::string scheme_namespace(const derived_model& m, const scheme_plan& p,
+                             emitted_iteration it = emitted_iteration::automatic);
 
 std::string emit_header(const derived_model& m, const scheme_tables& s, const scheme_plan& plan,
                         const emit_options& opt);

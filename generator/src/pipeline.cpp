@@ -15,7 +15,7 @@ void check_scheme_request(int k, const quadrature_spec& q) {
 }
 
 generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
-                          form_request form) {
+                          form_request form, emitted_iteration iteration) {
   check_scheme_request(k, q);
   generated_scheme g;
   g.model = derive(m);
@@ -25,8 +25,11 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
                                    ? g.plan.rule
                                    : make_rule(parse_quadrature("midpoint"));
   g.tables = assemble(k, rule);
-  g.header = emit_header(g.model, g.tables, g.plan, emit_options{source_label});
-  g.namespace_name = scheme_namespace(g.model, g.plan);
+  emit_options opt;
+  opt.source_label = source_label;
+  opt.iteration = iteration;
+  g.header = emit_header(g.model, g.tables, g.plan, opt);
+  g.namespace_name = scheme_namespace(g.model, g.plan, iteration);
   return g;
 }
 

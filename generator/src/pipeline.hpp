@@ -28,7 +28,10 @@ struct generated_scheme {
 };
 
 // source_label names the model in the banner (the path as the user gave it).
+// iteration: what the header is emitted for (emit.hpp, emitted_iteration); anything but
+// automatic also names the namespace (_fixed_point, _simplified_newton, _newton).
 generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
-                          form_request form = form_request::automatic);
+                          form_request form = form_request::automatic,
+                          emitted_iteration iteration = emitted_iteration::automatic);
 
 }  // namespace tfem

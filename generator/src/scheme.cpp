@@ -92,4 +92,25 @@ double to_double(const ex& e) {
   return std::strtod(s.c_str(), nullptr);
 }
 
+GiNaC::matrix eliminated_tables::E_increments() const {
+  const unsigned k = E.rows();
+  GiNaC::matrix out(k, k);
+  for (unsigned I = 0; I < k; ++I)
+    for (unsigned J = 0; J < k; ++J) out(I, J) = E(I, J + 1);
+  return out;
+}
+
+GiNaC::matrix exact_inverse(const GiNaC::matrix& m) {
+  if (m.rows() != m.cols()) throw std::invalid_argument("exact_inverse: the matrix is not square");
+  for (unsigned r = 0; r < m.rows(); ++r)
+    for (unsigned c = 0; c < m.cols(); ++c)
+      if (!GiNaC::is_a<GiNaC::numeric>(m(r, c)) || !GiNaC::ex_to<GiNaC::numeric>(m(r, c)).is_rational())
+        throw std::invalid_argument("exact_inverse: an entry is not a rational number");
+  try {
+    return m.inverse();  // Gauss elimination on CLN rationals: exact
+  } catch (const std::exception&) {
+    throw std::invalid_argument("exact_inverse: the matrix is singular");
+  }
+}
+
 }  // namespace tfem

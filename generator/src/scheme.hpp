@@ -38,6 +38,8 @@ struct eliminated_tables {
   std::vector<GiNaC::ex> e;  // k: p_1 coefficients of R1
   GiNaC::matrix G;  // k x (k+1): momentum updates, q coefficients
   std::vector<GiNaC::ex> g;  // k: momentum updates, p_1 coefficients
+  // The k x k block of E acting on the increments Dq_J = q_J - q_1 (columns 2..k+1).
+  GiNaC::matrix E_increments() const;
 };
 eliminated_tables eliminate(const master_element& e);
 
@@ -49,6 +51,10 @@ struct rk_tableau {
   std::vector<std::vector<GiNaC::ex>> a;
 };
 rk_tableau tableau(const scheme_tables& s);
+
+// The exact inverse of a square matrix of rationals (the fixed-point maps' A^-1 and
+// E^-1). Throws std::invalid_argument if an entry is not rational or the matrix is singular.
+GiNaC::matrix exact_inverse(const GiNaC::matrix& m);
 
 // Correctly rounded double of an exact or long-float expression.
 double to_double(const GiNaC::ex& e);

@@ -245,7 +245,7 @@ TEST(DividedDifference, ForceIsAccurateToAFewUlpsAtTinyStepsAndTurningPoints) {
     for (double delta : {0.3, 1e-2, 1e-4, 1e-6, 1e-9, 1e-12, -1e-7}) {
       const double za[2] = {q1, 0.7};
       double value, slope;
-      S::divided_difference(P, za, 0, delta, value, slope);
+      tfem::forms::divided_difference<S, double, true>(P, za, 0, delta, value, slope);
       const long double a = q1, b = static_cast<long double>(q1) + delta;
       const long double ref = mgl * 2 * std::sin((a + b) / 2) * std::sin((b - a) / 2) / (b - a);
       const double ulps = std::fabs(value - static_cast<double>(ref)) /

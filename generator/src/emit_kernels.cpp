@@ -1,0 +1,533 @@
+#include "emit_writer.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace tfem::emit_detail {
+
+// Emits `target[i] = expr_i;` for a list of expressions with shared temporaries.
+std::string header_writer::assign_block(const std::vector<ex>& exprs, const std::vector<std::string>& targets,
+                         const std::string& indent, symbol_namer& names, cse_program& prog,
+                         std::vector<int>& handles, const std::string& type) {
+  for (const auto& e : exprs) handles.push_back(prog.add_output(e));
+  std::string temps = prog.temporaries(indent, type);
+  std::string body;
+  for (std::size_t i = 0; i < exprs.size(); ++i)
+    body += indent + targets[i] + " = " + prog.output_code(handles[i]) + ";\n";
+  return names.declarations(indent, "z", type) + temps + body;
+}
+
+// type: the C++ scalar type of the temporaries ("T" inside the templates on the scalar).
+std::string header_writer::simple_function(const std::vector<ex>& exprs, const std::vector<std::string>& targets,
+                            const std::string& type) {
+  symbol_namer names(m_);
+  cse_program prog(names.callback());
+  std::vector<int> h;
+  return assign_block(exprs, targets, "    ", names, prog, h, type);
+}
+
+void header_writer::initial_state() {
+  std::vector<std::string> targets;
+  for (int i = 0; i < 2 * n_; ++i) targets.push_back("z[" + std::to_string(i) + "]");
+  out_ << "  // Initial values ([initial] of the model file).\n";
+  out_ << "  static void initial_state([[maybe_unused]] const parameters& P, double* z) {\n"
+       << simple_function(m_.initial, targets) << "  }\n\n";
+}
+
+void header_writer::invariants() {
+  std::vector<std::string> targets;
+  for (std::size_t i = 0; i < m_.invariants.size(); ++i) targets.push_back("out[" + std::to_string(i) + "]");
+  out_ << "  // Monitored invariants ([invariants] of the model file).\n";
+  out_ << "  static void invariants([[maybe_unused]] const parameters& P, [[maybe_unused]] const double* z, "
+          "[[maybe_unused]] double* out) {\n"
+       << simple_function(m_.invariants, targets) << "  }\n\n";
+}
+
+void header_writer::pattern_decl(const std::vector<hessian_entry>& pat) {
+  out_ << "  // Structurally nonzero entries (row, column) of the Hessian of H in z = (q, p);\n"
+       << "  // only these are computed and assembled.\n";
+  out_ << "  static constexpr int n_hessian = " << pat.size() << ";\n";
+  std::vector<std::string> e;
+  for (const auto& h : pat) e.push_back("{" + std::to_string(h.row) + ", " + std::to_string(h.col) + "}");
+  out_ << "  static constexpr std::array<std::array<int, 2>, n_hessian> hessian_pattern{{" << join(e, ", ")
+       << "}};\n";
+  out_ << "  // Position of entry (a, b) in hessian_pattern, or -1 if it is structurally zero.\n"
+       << "  static constexpr int hessian_index(int a, int b) {\n"
+       << "    for (int e = 0; e < n_hessian; ++e)\n"
+       << "      if (hessian_pattern[e][0] == a && hessian_pattern[e][1] == b) return e;\n"
+       << "    return -1;\n  }\n\n";
+}
+
+void header_writer::hamiltonian_functions() {
+  {
+    std::vector<std::string> t = {"return"};
+    symbol_namer names(m_);
+    cse_program prog(names.callback());
+    const int h = prog.add_output(m_.H);
+    std::string temps = prog.temporaries("    ", "T");
+    out_ << "  // H at z; T = long double serves the round-off guards of (26) and (47).\n"
+         << "  template <class T = double>\n"
+         << "  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {\n"
+         << names.declarations("    ", "z", "T") << temps << "    return " << prog.output_code(h) << ";\n  }\n\n";
+  }
+  const auto pat = pattern_of(m_.hess);
+  if (with_hessian()) pattern_decl(pat);
+  std::vector<std::string> gt;
+  for (int i = 0; i < 2 * n_; ++i) gt.push_back("g[" + std::to_string(i) + "]");
+  out_ << "  // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).\n"
+       << "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n";
+  out_ << "  template <class T = double>\n"
+       << "  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {\n"
+       << simple_function(m_.grad, gt, "T") << "    return 0;\n  }\n\n";
+  if (!with_hessian()) return;  // a fixed-point iteration needs no Hessian
+  std::vector<ex> all = m_.grad;
+  std::vector<std::string> targets = gt;
+  for (std::size_t e = 0; e < pat.size(); ++e) {
+    all.push_back(m_.hess[pat[e].row][pat[e].col]);
+    targets.push_back("hs[" + std::to_string(e) + "]");
+  }
+  out_ << "  // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.\n";
+  out_ << "  template <class T = double>\n"
+       << "  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, "
+          "[[maybe_unused]] T* hs) {\n"
+       << simple_function(all, targets, "T") << "    return 0;\n  }\n\n";
+}
+
+// Natural form: with M(q) v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v; second
+// derivatives with w_j = M^-1 (dM/dq_j v): H_pp = M^-1, H_pq[i][j] = -(w_j)_i,
+// H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j. M is factorised numerically
+// (Cholesky); no symbolic inverse.
+void header_writer::natural_functions(bool with_hessian) {
+  const auto st = structure_of(m_);
+  const auto pat = natural_pattern(m_, st);
+  // Up to three degrees of freedom M(q) is inverted numerically in closed form (adjugate
+  // over determinant, straight-line scalars): Eigen's general LLT solve costs several times
+  // more for such sizes (measured with callgrind in tfem bench). Larger systems keep LLT.
+  auto emit = [&](int what) {
+    if (n_ <= 3) natural_function_small(st, pat, what);
+    else natural_function(st, pat, what);
+  };
+  emit(0);
+  if (with_hessian) pattern_decl(pat);
+  emit(1);
+  if (with_hessian) emit(2);
+}
+
+
+// The natural form for n <= 3 as straight-line scalar code (see natural_functions).
+// what: 0 hamiltonian, 1 gradient, 2 gradient_hessian. Internal names end in '_'
+// (reserved in model files), so they cannot clash with the model's names.
+void header_writer::natural_function_small(const natural_structure& st, const std::vector<hessian_entry>& pat, int what) {
+  const int n = n_;
+  const std::string T = "T";
+  auto idx = [](int a, int b) { return std::to_string(a) + std::to_string(b); };
+  symbol_namer names(m_);
+  cse_program prog(names.callback());
+  std::vector<ex> exprs;
+  std::vector<std::string> targets;
+  auto add = [&](const ex& e, const std::string& t) {
+    exprs.push_back(e);
+    targets.push_back(t);
+  };
+  // dM/dq_j = +-dM/dq_i for an earlier i (M depends on q_i - q_j, as for the double
+  // pendulum): then dM_j v and w_j = M^-1 dM_j v are +-those of i, exactly in floating
+  // point, and are not computed twice. copy_of[j] = i (or -1), copy_sign[j] = +-1.
+  std::vector<int> copy_of(static_cast<std::size_t>(n), -1), copy_sign(static_cast<std::size_t>(n), 1);
+  for (int j = 0; j < n && what >= 1; ++j) {
+    if (!st.dM_nonzero[j]) continue;
+    for (int i = 0; i < j && copy_of[static_cast<std::size_t>(j)] < 0; ++i) {
+      if (!st.dM_nonzero[i] || copy_of[static_cast<std::size_t>(i)] >= 0) continue;
+      for (const int sign : {1, -1}) {
+        bool same = true;
+        for (int r = 0; r < n && same; ++r)
+          for (int c = r; c < n && same; ++c)
+            same = (m_.dM[j][r][c] - sign * m_.dM[i][r][c]).expand().is_zero();
+        if (same) {
+          copy_of[static_cast<std::size_t>(j)] = i;
+          copy_sign[static_cast<std::size_t>(j)] = sign;
+          break;
+        }
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) add(m_.M[i][j], "m" + idx(i, j) + "_");
+  if (what == 0) add(m_.V, "V_");
+  if (what >= 1) {
+    for (int i = 0; i < n; ++i) add(m_.dV[i], "dV" + std::to_string(i) + "_");
+    for (int i = 0; i < n; ++i)
+      for (int r = 0; r < n; ++r)
+        for (int c = r; c < n; ++c)
+          if (copy_of[static_cast<std::size_t>(i)] < 0 && !m_.dM[i][r][c].is_zero())
+            add(m_.dM[i][r][c], "dM" + std::to_string(i) + "_" + idx(r, c) + "_");
+  }
+  if (what == 2)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        // Only the upper triangle (the Hessian is symmetric, see below) and no zero d2V.
+        if (!st.qq_nonzero[i][j] || j < i) continue;
+        if (!m_.d2V[i][j].is_zero()) add(m_.d2V[i][j], "d2V" + idx(i, j) + "_");
+        for (int r = 0; r < n; ++r)
+          for (int c = r; c < n; ++c)
+            if (!m_.d2M[i][j][r][c].is_zero())
+              add(m_.d2M[i][j][r][c], "d2M" + idx(i, j) + "_" + idx(r, c) + "_");
+      }
+  std::vector<int> handles;
+  for (const auto& e : exprs) handles.push_back(prog.add_output(e));
+  const std::string temps = prog.temporaries("    ", T);
+  static const char* sig[] = {
+      "template <class T = double>\n  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {",
+      "template <class T = double>\n  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {",
+      "template <class T = double>\n"
+      "  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {"};
+  static const char* doc[] = {
+      "  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves\n"
+      "  // the round-off guards of (26) and (47).\n",
+      "  // grad H at z: with M v = p, dH/dp = v, dH/dq_i = dV/dq_i - 1/2 v' dM/dq_i v.\n"
+      "  // Returns 1 if M(q) is not positive definite.\n"
+      "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n",
+      "  // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),\n"
+      "  // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.\n"
+      "  // Returns 1 if M(q) is not positive definite.\n"};
+  out_ << doc[what] << "  " << sig[what] << "\n" << names.declarations("    ", "z", T) << temps;
+  for (std::size_t e = 0; e < exprs.size(); ++e)
+    out_ << "    const " << T << " " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
+  // Sylvester's criterion and the adjugate.
+  const std::string fail = what == 0 ? "return T(NAN);" : "return 1;";
+  if (n == 1) {
+    out_ << "    if (!(m00_ > 0)) " << fail << "\n";
+    out_ << "    const " << T << " i00_ = 1 / m00_;\n";
+  } else if (n == 2) {
+    out_ << "    const " << T << " det_ = m00_ * m11_ - m01_ * m01_;\n"
+         << "    if (!(m00_ > 0 && det_ > 0)) " << fail << "\n"
+         << "    const " << T << " r_ = 1 / det_;\n"
+         << "    const " << T << " i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;\n";
+  } else {
+    out_ << "    const " << T << " c00_ = m11_ * m22_ - m12_ * m12_, c01_ = m02_ * m12_ - m01_ * m22_,"
+         << " c02_ = m01_ * m12_ - m02_ * m11_;\n"
+         << "    const " << T << " c11_ = m00_ * m22_ - m02_ * m02_, c12_ = m01_ * m02_ - m00_ * m12_,"
+         << " c22_ = m00_ * m11_ - m01_ * m01_;\n"
+         << "    const " << T << " det_ = m00_ * c00_ + m01_ * c01_ + m02_ * c02_;\n"
+         << "    if (!(m00_ > 0 && c22_ > 0 && det_ > 0)) " << fail << "\n"
+         << "    const " << T << " r_ = 1 / det_;\n"
+         << "    const " << T << " i00_ = c00_ * r_, i01_ = c01_ * r_, i02_ = c02_ * r_, i11_ = c11_ * r_,"
+         << " i12_ = c12_ * r_, i22_ = c22_ * r_;\n";
+  }
+  auto inv = [&](int r, int c) { return "i" + (r <= c ? idx(r, c) : idx(c, r)) + "_"; };
+  for (int i = 0; i < n; ++i) {
+    out_ << "    const " << T << " v" << i << "_ = ";
+    for (int j = 0; j < n; ++j) out_ << (j ? " + " : "") << inv(i, j) << " * z[" << n + j << "]";
+    out_ << ";\n";
+  }
+  if (what == 0) {
+    out_ << "    return 0.5 * (";
+    for (int i = 0; i < n; ++i) out_ << (i ? " + " : "") << "z[" << n + i << "] * v" << i << "_";
+    out_ << ") + V_;\n  }\n\n";
+    return;
+  }
+  auto dM = [&](int i, int r, int c) {
+    const int a = std::min(r, c), b = std::max(r, c);
+    return m_.dM[i][a][b].is_zero() ? std::string() : "dM" + std::to_string(i) + "_" + idx(a, b) + "_";
+  };
+  // dMv_i = dM/dq_i v, over the nonzero entries only.
+  auto copy = [&](int j, const std::string& what_i) {
+    return (copy_sign[static_cast<std::size_t>(j)] < 0 ? "-" : "") + what_i;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!st.dM_nonzero[i]) continue;
+    if (const int o = copy_of[static_cast<std::size_t>(i)]; o >= 0) {
+      for (int r = 0; r < n; ++r)
+        out_ << "    const " << T << " dMv" << i << "_" << r << "_ = "
+             << copy(i, "dMv" + std::to_string(o) + "_" + std::to_string(r) + "_") << ";\n";
+      continue;
+    }
+    for (int r = 0; r < n; ++r) {
+      std::vector<std::string> terms;
+      for (int c = 0; c < n; ++c)
+        if (!dM(i, r, c).empty()) terms.push_back(dM(i, r, c) + " * v" + std::to_string(c) + "_");
+      out_ << "    const " << T << " dMv" << i << "_" << r << "_ = " << (terms.empty() ? "0.0" : join(terms, " + ")) << ";\n";
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    out_ << "    g[" << i << "] = dV" << i << "_";
+    if (st.dM_nonzero[i]) {
+      out_ << " - 0.5 * (";
+      for (int r = 0; r < n; ++r) out_ << (r ? " + " : "") << "v" << r << "_ * dMv" << i << "_" << r << "_";
+      out_ << ")";
+    }
+    out_ << ";\n";
+  }
+  for (int i = 0; i < n; ++i) out_ << "    g[" << n + i << "] = v" << i << "_;\n";
+  if (what == 2) {
+    for (int j = 0; j < n; ++j) {
+      if (!st.dM_nonzero[j]) continue;
+      if (const int o = copy_of[static_cast<std::size_t>(j)]; o >= 0) {
+        for (int r = 0; r < n; ++r)
+          out_ << "    const " << T << " w" << j << "_" << r << "_ = "
+               << copy(j, "w" + std::to_string(o) + "_" + std::to_string(r) + "_") << ";\n";
+        continue;
+      }
+      for (int r = 0; r < n; ++r) {
+        out_ << "    const " << T << " w" << j << "_" << r << "_ = ";
+        for (int c = 0; c < n; ++c) out_ << (c ? " + " : "") << inv(r, c) << " * dMv" << j << "_" << c << "_";
+        out_ << ";\n";
+      }
+    }
+    auto d2M = [&](int i, int j, int r, int c) {
+      return m_.d2M[i][j][r][c].is_zero() ? std::string() : "d2M" + idx(i, j) + "_" + idx(r, c) + "_";
+    };
+    // v' d2M_ij v over the symmetric d2M_ij: diagonal terms once, off-diagonal ones doubled,
+    // so -1/2 v' d2M_ij v = -1/2 sum_r d2M_rr v_r^2 - sum_{r<c} d2M_rc v_r v_c, with the
+    // products v_r v_c formed once for all entries.
+    std::vector<std::vector<bool>> vv_used(n, std::vector<bool>(n, false));
+    std::vector<std::string> hq(static_cast<std::size_t>(n * n));
+    for (const auto& h : pat) {
+      const int a = h.row, b = h.col;
+      if (a >= n || b >= n || b < a) continue;
+      std::vector<std::string> terms;  // each with its sign
+      if (!m_.d2V[a][b].is_zero()) terms.push_back("d2V" + idx(a, b) + "_");
+      std::vector<std::string> diag, off;
+      for (int r = 0; r < n; ++r)
+        for (int c = r; c < n; ++c) {
+          if (d2M(a, b, r, c).empty()) continue;
+          vv_used[r][c] = true;
+          (r == c ? diag : off).push_back(d2M(a, b, r, c) + " * vv" + idx(r, c) + "_");
+        }
+      if (!diag.empty()) terms.push_back("- 0.5 * (" + join(diag, " + ") + ")");
+      for (const auto& t : off) terms.push_back("- " + t);
+      if (st.dM_nonzero[a] && st.dM_nonzero[b])
+        for (int r = 0; r < n; ++r)
+          terms.push_back("+ dMv" + std::to_string(a) + "_" + std::to_string(r) + "_ * w" + std::to_string(b) + "_" +
+                          std::to_string(r) + "_");
+      std::string v;
+      for (const auto& t : terms) {
+        if (v.empty()) v = t[0] == '+' ? t.substr(2) : t[0] == '-' ? "-" + t.substr(2) : t;
+        else v += " " + t;
+      }
+      hq[static_cast<std::size_t>(a * n + b)] = v.empty() ? "0.0" : v;
+    }
+    for (int r = 0; r < n; ++r)
+      for (int c = r; c < n; ++c)
+        if (vv_used[r][c])
+          out_ << "    const " << T << " vv" << idx(r, c) << "_ = v" << r << "_ * v" << c << "_;\n";
+    // H_qq once per pair: the lower triangle is the upper one (exactly symmetric).
+    for (int a = 0; a < n; ++a)
+      for (int b = a; b < n; ++b)
+        if (!hq[static_cast<std::size_t>(a * n + b)].empty())
+          out_ << "    const " << T << " hqq" << idx(a, b) << "_ = " << hq[static_cast<std::size_t>(a * n + b)] << ";\n";
+    for (std::size_t e = 0; e < pat.size(); ++e) {
+      const int a = pat[e].row, b = pat[e].col;
+      std::string v;
+      if (a < n && b < n) {
+        v = "hqq" + idx(std::min(a, b), std::max(a, b)) + "_";
+      } else if (a >= n && b >= n) {
+        v = inv(a - n, b - n);
+      } else if (a >= n) {
+        v = "-w" + std::to_string(b) + "_" + std::to_string(a - n) + "_";
+      } else {
+        v = "-w" + std::to_string(a) + "_" + std::to_string(b - n) + "_";
+      }
+      out_ << "    hs[" << e << "] = " << v << ";\n";
+    }
+  }
+  out_ << "    return 0;\n  }\n\n";
+}
+
+// what: 0 hamiltonian, 1 gradient, 2 gradient_hessian
+void header_writer::natural_function(const natural_structure& st, const std::vector<hessian_entry>& pat, int what) {
+  const int n = n_;
+  symbol_namer names(m_);
+  cse_program prog(names.callback());
+  std::vector<ex> exprs;
+  std::vector<std::string> targets;
+  auto add = [&](const ex& e, const std::string& t) { exprs.push_back(e); targets.push_back(t); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) add(m_.M[i][j], "Mq(" + std::to_string(i) + ", " + std::to_string(j) + ")");
+  if (what == 0) add(m_.V, "const T V");
+  if (what >= 1) {
+    for (int i = 0; i < n; ++i) add(m_.dV[i], "g[" + std::to_string(i) + "]");
+    for (int i = 0; i < n; ++i) {
+      if (!st.dM_nonzero[i]) continue;
+      for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c)
+          add(m_.dM[i][r][c], "dM" + std::to_string(i) + "(" + std::to_string(r) + ", " + std::to_string(c) + ")");
+    }
+  }
+  if (what == 2) {
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (!st.qq_nonzero[i][j]) continue;
+        add(m_.d2V[i][j], "Hqq(" + std::to_string(i) + ", " + std::to_string(j) + ")");
+        if (st.d2M_nonzero[i][j])
+          for (int r = 0; r < n; ++r)
+            for (int c = 0; c < n; ++c)
+              add(m_.d2M[i][j][r][c], "d2M" + std::to_string(i) + std::to_string(j) + "(" + std::to_string(r) +
+                                          ", " + std::to_string(c) + ")");
+      }
+  }
+  std::vector<int> handles;
+  for (const auto& e : exprs) handles.push_back(prog.add_output(e));
+  // The momenta are read from z directly; make sure q used in M etc. are declared.
+  const std::string temps = prog.temporaries("    ", "T");
+  const char* sig[] = {"template <class T = double>\n  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {",
+                       "template <class T = double>\n  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {",
+                       "template <class T = double>\n  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {"};
+  const char* doc[] = {"  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves\n  // the round-off guards of (26) and (47).\n",
+                       "  // grad H at z; returns 1 if M(q) is not positive definite.\n"
+                       "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n",
+                       "  // grad H and the Hessian entries of hessian_pattern; returns 1 if M(q) is not positive definite.\n"};
+  out_ << doc[what] << "  " << sig[what] << "\n";
+  const std::string type = "T";
+  out_ << "    using mat = Eigen::Matrix<" << type << ", ndof, ndof>;\n    using vec = Eigen::Matrix<" << type
+       << ", ndof, 1>;\n";
+  out_ << names.declarations("    ", "z", type);
+  out_ << "    mat Mq;\n";
+  if (what >= 1)
+    for (int i = 0; i < n; ++i)
+      if (st.dM_nonzero[i]) out_ << "    mat dM" << i << ";\n";
+  if (what == 2) {
+    out_ << "    mat Hqq = mat::Zero();\n";
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (st.qq_nonzero[i][j] && st.d2M_nonzero[i][j]) out_ << "    mat d2M" << i << j << ";\n";
+  }
+  out_ << temps;
+  for (std::size_t e = 0; e < exprs.size(); ++e) out_ << "    " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
+  out_ << "    const Eigen::LLT<mat> llt(Mq);\n";
+  out_ << "    const vec p = Eigen::Map<const vec>(z + ndof);\n";
+  if (what == 0) {
+    out_ << "    if (llt.info() != Eigen::Success) return T(NAN);\n";
+    out_ << "    const vec v = llt.solve(p);\n";
+    out_ << "    return 0.5 * p.dot(v) + V;\n  }\n\n";
+    return;
+  }
+  out_ << "    if (llt.info() != Eigen::Success) return 1;\n";
+  out_ << "    const vec v = llt.solve(p);\n";
+  out_ << "    for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];\n";
+  for (int i = 0; i < n; ++i)
+    if (st.dM_nonzero[i]) {
+      out_ << "    const vec dMv" << i << " = dM" << i << " * v;\n";
+      out_ << "    g[" << i << "] -= 0.5 * v.dot(dMv" << i << ");\n";
+    }
+  if (what == 2) {
+    out_ << "    const mat Minv = llt.solve(mat::Identity());\n";
+    for (int j = 0; j < n; ++j)
+      if (st.dM_nonzero[j]) out_ << "    const vec w" << j << " = llt.solve(dMv" << j << ");\n";
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (!st.qq_nonzero[i][j]) continue;
+        if (st.d2M_nonzero[i][j]) out_ << "    Hqq(" << i << ", " << j << ") -= 0.5 * v.dot(d2M" << i << j << " * v);\n";
+        if (st.dM_nonzero[i] && st.dM_nonzero[j])
+          out_ << "    Hqq(" << i << ", " << j << ") += dMv" << i << ".dot(w" << j << ");\n";
+      }
+    for (std::size_t e = 0; e < pat.size(); ++e) {
+      const int a = pat[e].row, b = pat[e].col;
+      std::string v;
+      if (a < n && b < n) v = "Hqq(" + std::to_string(a) + ", " + std::to_string(b) + ")";
+      else if (a >= n && b >= n) v = "Minv(" + std::to_string(a - n) + ", " + std::to_string(b - n) + ")";
+      else if (a >= n) v = st.dM_nonzero[b] ? "-w" + std::to_string(b) + "[" + std::to_string(a - n) + "]" : "0.0";
+      else v = st.dM_nonzero[a] ? "-w" + std::to_string(a) + "[" + std::to_string(b - n) + "]" : "0.0";
+      out_ << "    hs[" << e << "] = " << v << ";\n";
+    }
+  }
+  out_ << "    return 0;\n  }\n\n";
+}
+
+// Eliminated form: the constant mass matrix and the force dV/dq with its Jacobian.
+void header_writer::eliminated_functions() {
+  std::vector<ex> mexprs;
+  std::vector<std::string> mt;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j) {
+      mexprs.push_back(m_.M[i][j]);
+      mt.push_back("Mc[" + std::to_string(i) + "][" + std::to_string(j) + "]");
+    }
+  out_ << "  // The constant mass matrix M ([natural] mass_matrix).\n"
+       << "  static void mass_matrix([[maybe_unused]] const parameters& P, double (&Mc)[ndof][ndof]) {\n"
+       << simple_function(mexprs, mt) << "  }\n\n";
+  std::vector<std::string> ft;
+  for (int i = 0; i < n_; ++i) ft.push_back("f[" + std::to_string(i) + "]");
+  out_ << "  // dV/dq at q.\n"
+       << "  static void force([[maybe_unused]] const parameters& P, const double* z, double* f) {\n"
+       << simple_function(m_.dV, ft) << "  }\n\n";
+  mass_matrix_inverse();
+  if (!with_hessian()) return;  // a fixed-point iteration needs no force Jacobian
+  std::vector<hessian_entry> pat;
+  std::vector<ex> all = m_.dV;
+  std::vector<std::string> targets = ft;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      if (!m_.d2V[i][j].is_zero()) {
+        targets.push_back("hv[" + std::to_string(pat.size()) + "]");
+        all.push_back(m_.d2V[i][j]);
+        pat.push_back({i, j});
+      }
+  std::vector<std::string> e;
+  for (const auto& h : pat) e.push_back("{" + std::to_string(h.row) + ", " + std::to_string(h.col) + "}");
+  out_ << "  // Structurally nonzero entries of d2V/dq2; only these are computed and assembled.\n"
+       << "  static constexpr int n_force_jacobian = " << pat.size() << ";\n"
+       << "  static constexpr std::array<std::array<int, 2>, n_force_jacobian> force_jacobian_pattern{{"
+       << join(e, ", ") << "}};\n";
+  out_ << "  // dV/dq and the entries of force_jacobian_pattern, sharing subexpressions.\n"
+       << "  static void force_jacobian([[maybe_unused]] const parameters& P, const double* z, double* f, "
+          "[[maybe_unused]] double* hv) {\n"
+       << simple_function(all, targets) << "  }\n\n";
+}
+
+
+// Eliminated form: M^-1 of the constant mass matrix, derived symbolically here (GiNaC) and
+// emitted like the other kernels, for the fixed-point map. Sylvester's criterion on the
+// leading principal minors guards it: M must be positive definite.
+void header_writer::mass_matrix_inverse() {
+  const unsigned n = static_cast<unsigned>(n_);
+  GiNaC::matrix M(n, n);
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) M(i, j) = m_.M[i][j];
+  std::vector<ex> exprs;
+  std::vector<std::string> targets;
+  // Leading principal minors; for a diagonal M the diagonal entries themselves.
+  bool diagonal = true;
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j)
+      if (i != j && !M(i, j).is_zero()) diagonal = false;
+  for (unsigned r = 1; r <= n; ++r) {
+    if (diagonal) {
+      exprs.push_back(M(r - 1, r - 1));
+    } else {
+      GiNaC::matrix lead(r, r);
+      for (unsigned i = 0; i < r; ++i)
+        for (unsigned j = 0; j < r; ++j) lead(i, j) = M(i, j);
+      exprs.push_back(lead.determinant().normal());
+    }
+    targets.push_back("const double minor" + std::to_string(r - 1) + "_");
+  }
+  GiNaC::matrix Mi;
+  try {
+    Mi = M.inverse();
+  } catch (const std::exception&) {
+    throw std::invalid_argument("[natural] mass_matrix: the constant mass matrix is singular");
+  }
+  symbol_namer names(m_);
+  cse_program prog(names.callback());
+  std::vector<int> minors, entries;
+  for (const auto& e : exprs) minors.push_back(prog.add_output(e));
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) entries.push_back(prog.add_output(Mi(i, j).normal()));
+  const std::string temps = prog.temporaries("    ");
+  out_ << "  // M^-1 of the constant mass matrix (derived symbolically by the generator); returns 1\n"
+       << "  // if M is not positive definite (Sylvester's criterion).\n"
+       << "  static int mass_matrix_inverse([[maybe_unused]] const parameters& P, double (&Mi)[ndof][ndof]) {\n"
+       << temps;
+  std::vector<std::string> conds;
+  for (unsigned r = 0; r < n; ++r) {
+    out_ << "    " << targets[r] << " = " << prog.output_code(minors[r]) << ";\n";
+    conds.push_back("minor" + std::to_string(r) + "_ > 0");
+  }
+  out_ << "    if (!(" << join(conds, " && ") << ")) return 1;\n";
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j)
+      out_ << "    Mi[" << i << "][" << j << "] = " << prog.output_code(entries[i * n + j]) << ";\n";
+  out_ << "    return 0;\n  }\n\n";
+}
+
+}  // namespace tfem::emit_detail

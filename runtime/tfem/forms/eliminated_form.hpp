@@ -1,0 +1,155 @@
+// The eliminated form for natural systems with a constant mass matrix M (paper section
+// 4, Tables II-IV generalised to any k and n): Newton on the q increments
+// Dq_J = q_J - q_1, J = 2..k+1, only,
+//   R_I(Dq) = (1/h) M sum_J E_IJ Dq_J + e_I p_1 + h sum_l W_Il dV/dq(q(xi_l))   (R1, K1)
+//   p_J - p_1 = (1/h) M sum_L G_JL Dq_L + g1_J p_1                           (momentum updates)
+// with q(xi_l) = q_1 + sum_J N_Jl Dq_J. The scheme supplies n_quad, the tables E[k][k],
+// Einv[k][k] (E^-1, exact rationals rounded once), e[k], G[k][k], g1[k], W[k][n_quad],
+// N[k][n_quad], and the kernels mass_matrix, mass_matrix_inverse, force and
+// force_jacobian (with n_force_jacobian, force_jacobian_pattern); unknowns and residual
+// are laid out as x[(J-2) * ndof + i].
+#pragma once
+
+namespace tfem::forms {
+
+// q(xi_l) = q_1 + sum_J N_Jl Dq_J.
+template <class S>
+inline void eliminated_stage_value(int l, const double* z1, const double* x, double* ql) {
+  for (int i = 0; i < S::ndof; ++i) {
+    double s = 0.0;
+    for (int J = 0; J < S::k; ++J) s += S::N[J][l] * x[J * S::ndof + i];
+    ql[i] = z1[i] + s;
+  }
+}
+
+// R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1: the linear part (R1 + K1 q^ of Tables II-IV).
+template <class S>
+inline void eliminated_residual_start(const typename S::parameters& P, const double* z1, const double* x, double h,
+                                      double* R, double (&Mc)[S::ndof][S::ndof]) {
+  constexpr int n = S::ndof;
+  S::mass_matrix(P, Mc);
+  for (int I = 0; I < S::k; ++I)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int J = 0; J < S::k; ++J) {
+        double mx = 0.0;
+        for (int j = 0; j < n; ++j) mx += Mc[i][j] * x[J * n + j];
+        s += S::E[I][J] * mx;
+      }
+      R[I * n + i] = s / h + S::e[I] * z1[n + i];
+    }
+}
+
+// The residual (Tables II-IV, (a)).
+template <class S>
+inline int eliminated_residual(const typename S::parameters& P, const double* z1, const double* x, double h,
+                               double* R) {
+  constexpr int n = S::ndof;
+  double Mc[n][n];
+  eliminated_residual_start<S>(P, z1, x, h, R, Mc);
+  for (int l = 0; l < S::n_quad; ++l) {
+    double ql[n], f[n];
+    eliminated_stage_value<S>(l, z1, x, ql);
+    S::force(P, ql, f);
+    for (int I = 0; I < S::k; ++I)
+      for (int i = 0; i < n; ++i) R[I * n + i] += h * S::W[I][l] * f[i];
+  }
+  return 0;
+}
+
+// Phi(Dq) = -h (E^-1 (x) M^-1) (e_I p_1 + h sum_l W_Il dV/dq(q(xi_l))): since
+// R = (1/h) (E (x) M) Dq + b, Dq - Phi(Dq) = S R(Dq) with S = h (E^-1 (x) M^-1). The same
+// force evaluations as the residual. Returns 1 if M is not positive definite
+// (mass_matrix_inverse).
+template <class S>
+inline int eliminated_fixed_point_map(const typename S::parameters& P, const double* z1, const double* x, double h,
+                                      double* phi) {
+  constexpr int n = S::ndof;
+  double Mi[n][n];
+  if (const int fault = S::mass_matrix_inverse(P, Mi)) return fault;
+  double b[S::k][n];
+  for (int I = 0; I < S::k; ++I)
+    for (int i = 0; i < n; ++i) b[I][i] = S::e[I] * z1[n + i];
+  for (int l = 0; l < S::n_quad; ++l) {
+    double ql[n], f[n];
+    eliminated_stage_value<S>(l, z1, x, ql);
+    S::force(P, ql, f);
+    for (int I = 0; I < S::k; ++I)
+      for (int i = 0; i < n; ++i) b[I][i] += h * S::W[I][l] * f[i];
+  }
+  double mb[S::k][n];  // M^-1 b_J
+  for (int J = 0; J < S::k; ++J)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) s += Mi[i][j] * b[J][j];
+      mb[J][i] = s;
+    }
+  for (int I = 0; I < S::k; ++I)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int J = 0; J < S::k; ++J) s += S::Einv[I][J] * mb[J][i];
+      phi[I * n + i] = -h * s;
+    }
+  return 0;
+}
+
+// Residual and exact tangent (Tables II-IV, (b)): K = K1 + h sum_l W_Il N_Jl d2V/dq2
+// (column-major).
+template <class S>
+inline int eliminated_residual_tangent(const typename S::parameters& P, const double* z1, const double* x,
+                                       double h, double* R, double* K) {
+  constexpr int n = S::ndof, nu = S::n_unknowns;
+  double Mc[n][n];
+  eliminated_residual_start<S>(P, z1, x, h, R, Mc);
+  for (int I = 0; I < S::k; ++I)
+    for (int J = 0; J < S::k; ++J)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) K[(J * n + j) * nu + I * n + i] = S::E[I][J] * Mc[i][j] / h;
+  for (int l = 0; l < S::n_quad; ++l) {
+    double ql[n], f[n], hv[S::n_force_jacobian > 0 ? S::n_force_jacobian : 1];
+    eliminated_stage_value<S>(l, z1, x, ql);
+    S::force_jacobian(P, ql, f, hv);
+    for (int I = 0; I < S::k; ++I)
+      for (int i = 0; i < n; ++i) R[I * n + i] += h * S::W[I][l] * f[i];
+    for (int e = 0; e < S::n_force_jacobian; ++e) {
+      const int a = S::force_jacobian_pattern[e][0], b = S::force_jacobian_pattern[e][1];
+      for (int I = 0; I < S::k; ++I)
+        for (int J = 0; J < S::k; ++J) K[(J * n + b) * nu + I * n + a] += h * S::W[I][l] * S::N[J][l] * hv[e];
+    }
+  }
+  return 0;
+}
+
+// Nodal increments dz_J = z_J - z_1 (layout dz[(J-2) * n_state + i]) from the unknowns:
+// the momentum updates of Tables II-IV, (c).
+template <class S>
+inline int eliminated_nodes_from_unknowns(const typename S::parameters& P, const double* z1, const double* x,
+                                          double h, double* dz) {
+  constexpr int n = S::ndof, ns = S::n_state;
+  double Mc[n][n];
+  S::mass_matrix(P, Mc);
+  double Mx[S::k][n];
+  for (int L = 0; L < S::k; ++L)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) s += Mc[i][j] * x[L * n + j];
+      Mx[L][i] = s;
+    }
+  for (int J = 0; J < S::k; ++J)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int L = 0; L < S::k; ++L) s += S::G[J][L] * Mx[L][i];
+      dz[J * ns + i] = x[J * n + i];
+      dz[J * ns + n + i] = s / h + S::g1[J] * z1[n + i];
+    }
+  return 0;
+}
+
+// The unknowns (the q increments) of given nodal increments, e.g. a predictor's.
+template <class S>
+inline void eliminated_unknowns_from_nodes(const double* dz, double* x) {
+  for (int J = 0; J < S::k; ++J)
+    for (int i = 0; i < S::ndof; ++i) x[J * S::ndof + i] = dz[J * S::n_state + i];
+}
+
+}  // namespace tfem::forms
