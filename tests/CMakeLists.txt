@@ -12,6 +12,7 @@ endfunction()
 
 add_subdirectory(generator)
 add_subdirectory(runtime)
+add_subdirectory(forms)
 add_subdirectory(numerics)
 add_subdirectory(cli)
 add_subdirectory(faults)

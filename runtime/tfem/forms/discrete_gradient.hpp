@@ -19,6 +19,8 @@
 // the rule with a 64-bit mantissa; T = double is the Newton iteration.
 #pragma once
 
+#include "inline.hpp"
+
 #include <cmath>
 
 namespace tfem::forms {
@@ -26,7 +28,7 @@ namespace tfem::forms {
 // gbar of (47); with Tangent also Kg = d gbar / d d (column-major), the exact derivative of
 // the rule as evaluated. Returns the first fault of the gradient kernels.
 template <class S, class T, bool Tangent>
-inline int discrete_gradient(const typename S::parameters& P, const T* z1, const T* d, T* gbar,
+TFEM_FORMS_INLINE int discrete_gradient(const typename S::parameters& P, const T* z1, const T* d, T* gbar,
                              [[maybe_unused]] T* Kg) {
   constexpr int ns = S::n_state;
   T zm[ns], z2[ns], g[ns];
@@ -107,7 +109,7 @@ inline int discrete_gradient(const typename S::parameters& P, const T* z1, const
 
 // Residual R = d - h Jmat gbar, on any scalar T.
 template <class S, class T>
-inline int discrete_gradient_residual(const typename S::parameters& P, const T* z1, const T* d, T h, T* R) {
+TFEM_FORMS_INLINE int discrete_gradient_residual(const typename S::parameters& P, const T* z1, const T* d, T h, T* R) {
   T gbar[S::n_state];
   if (const int fault = discrete_gradient<S, T, false>(P, z1, d, gbar, nullptr)) return fault;
   for (int i = 0; i < S::ndof; ++i) {
@@ -120,7 +122,7 @@ inline int discrete_gradient_residual(const typename S::parameters& P, const T* 
 // Phi(d) = h Jmat gbar(z_1, d): R = d - Phi(d) (S = identity), the same evaluations of H
 // and grad H as the residual.
 template <class S>
-inline int discrete_gradient_fixed_point_map(const typename S::parameters& P, const double* z1, const double* d,
+TFEM_FORMS_INLINE int discrete_gradient_fixed_point_map(const typename S::parameters& P, const double* z1, const double* d,
                                              double h, double* phi) {
   double gbar[S::n_state];
   if (const int fault = discrete_gradient<S, double, false>(P, z1, d, gbar, nullptr)) return fault;
@@ -133,7 +135,7 @@ inline int discrete_gradient_fixed_point_map(const typename S::parameters& P, co
 
 // Residual and its exact tangent K = Id - h Jmat d gbar / d d (column-major).
 template <class S>
-inline int discrete_gradient_residual_tangent(const typename S::parameters& P, const double* z1, const double* d,
+TFEM_FORMS_INLINE int discrete_gradient_residual_tangent(const typename S::parameters& P, const double* z1, const double* d,
                                               double h, double* R, double* K) {
   constexpr int n = S::ndof, ns = S::n_state;
   double gbar[ns], Kg[ns * ns];

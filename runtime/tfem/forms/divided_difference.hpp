@@ -20,6 +20,8 @@
 // is the Newton iteration.
 #pragma once
 
+#include "inline.hpp"
+
 #include <cmath>
 
 namespace tfem::forms {
@@ -27,7 +29,7 @@ namespace tfem::forms {
 // value = int_0^1 dH/dz_c along the segment from za in direction c of length delta;
 // with Slope also slope = d value / d delta (the exact tangent), which needs the Hessian.
 template <class S, class T, bool Slope>
-inline void divided_difference(const typename S::parameters& P, const T* za, int c, T delta, T& value,
+TFEM_FORMS_INLINE void divided_difference(const typename S::parameters& P, const T* za, int c, T delta, T& value,
                                T& slope) {
   T g[S::n_state];
   value = 0.0;
@@ -66,7 +68,7 @@ inline void divided_difference(const typename S::parameters& P, const T* za, int
 
 // Residual (25)/(28): R = d - h Jmat (DD_q, DD_p), on any scalar T.
 template <class S, class T>
-inline int divided_difference_residual(const typename S::parameters& P, const T* z1, const T* d, T h, T* R) {
+TFEM_FORMS_INLINE int divided_difference_residual(const typename S::parameters& P, const T* z1, const T* d, T h, T* R) {
   T ddq, ddp, sq, sp;
   divided_difference<S, T, false>(P, z1, 0, d[0], ddq, sq);
   divided_difference<S, T, false>(P, z1, 1, d[1], ddp, sp);
@@ -78,7 +80,7 @@ inline int divided_difference_residual(const typename S::parameters& P, const T*
 // Phi(d) = h Jmat (DD_q, DD_p): R = d - Phi(d) (S = identity), the same evaluations of H
 // and grad H as the residual.
 template <class S>
-inline int divided_difference_fixed_point_map(const typename S::parameters& P, const double* z1, const double* d,
+TFEM_FORMS_INLINE int divided_difference_fixed_point_map(const typename S::parameters& P, const double* z1, const double* d,
                                               double h, double* phi) {
   double ddq, ddp, sq, sp;
   divided_difference<S, double, false>(P, z1, 0, d[0], ddq, sq);
@@ -90,7 +92,7 @@ inline int divided_difference_fixed_point_map(const typename S::parameters& P, c
 
 // Residual and its exact tangent (column-major).
 template <class S>
-inline int divided_difference_residual_tangent(const typename S::parameters& P, const double* z1,
+TFEM_FORMS_INLINE int divided_difference_residual_tangent(const typename S::parameters& P, const double* z1,
                                                const double* d, double h, double* R, double* K) {
   double ddq, ddp, sq, sp;
   divided_difference<S, double, true>(P, z1, 0, d[0], ddq, sq);

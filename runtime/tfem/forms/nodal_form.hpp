@@ -7,13 +7,15 @@
 // gradient_hessian; unknowns and residual are laid out as d[(J-2) * n_state + i].
 #pragma once
 
+#include "inline.hpp"
+
 #include "stage_form.hpp"  // hessian_slots
 
 namespace tfem::forms {
 
 // z(xi_l) = z_1 + sum_J N_Jl d_J.
 template <class S>
-inline void nodal_stage_value(int l, const double* z1, const double* d, double* zl) {
+TFEM_FORMS_INLINE void nodal_stage_value(int l, const double* z1, const double* d, double* zl) {
   for (int i = 0; i < S::n_state; ++i) {
     double s = 0.0;
     for (int J = 0; J < S::k; ++J) s += S::N[J][l] * d[J * S::n_state + i];
@@ -23,7 +25,7 @@ inline void nodal_stage_value(int l, const double* z1, const double* d, double* 
 
 // R_I = sum_J A_IJ d_J, the derivative term of (41).
 template <class S>
-inline void nodal_residual_start(const double* d, double* R) {
+TFEM_FORMS_INLINE void nodal_residual_start(const double* d, double* R) {
   for (int I = 0; I < S::k; ++I)
     for (int i = 0; i < S::n_state; ++i) {
       double s = 0.0;
@@ -34,7 +36,7 @@ inline void nodal_residual_start(const double* d, double* R) {
 
 // R_I -= h W_Il Jmat g: dq/dt = dH/dp, dp/dt = -dH/dq (3).
 template <class S>
-inline void nodal_residual_add_force(int l, double h, const double* g, double* R) {
+TFEM_FORMS_INLINE void nodal_residual_add_force(int l, double h, const double* g, double* R) {
   constexpr int n = S::ndof, ns = S::n_state;
   for (int I = 0; I < S::k; ++I) {
     const double c = h * S::W[I][l];
@@ -47,7 +49,7 @@ inline void nodal_residual_add_force(int l, double h, const double* g, double* R
 
 // The residual (41).
 template <class S>
-inline int nodal_residual(const typename S::parameters& P, const double* z1, const double* d, double h,
+TFEM_FORMS_INLINE int nodal_residual(const typename S::parameters& P, const double* z1, const double* d, double h,
                           double* R) {
   nodal_residual_start<S>(d, R);
   for (int l = 0; l < S::n_quad; ++l) {
@@ -63,7 +65,7 @@ inline int nodal_residual(const typename S::parameters& P, const double* z1, con
 // i.e. d - Phi(d) = S R(d) with S = A^-1 (x) Id. The same gradient evaluations as the
 // residual.
 template <class S>
-inline int nodal_fixed_point_map(const typename S::parameters& P, const double* z1, const double* d, double h,
+TFEM_FORMS_INLINE int nodal_fixed_point_map(const typename S::parameters& P, const double* z1, const double* d, double h,
                                  double* phi) {
   constexpr int n = S::ndof, ns = S::n_state;
   double F[S::k][S::n_state] = {};  // h sum_l W_Il Jmat grad H(z(xi_l))
@@ -90,7 +92,7 @@ inline int nodal_fixed_point_map(const typename S::parameters& P, const double* 
 
 // The residual, and v[l] = h Hess H(z(xi_l)) (hessian_pattern entries) for the tangent.
 template <class S>
-inline int nodal_residual_hessians(const typename S::parameters& P, const double* z1, const double* d, double h,
+TFEM_FORMS_INLINE int nodal_residual_hessians(const typename S::parameters& P, const double* z1, const double* d, double h,
                                    double* R, double (*v)[hessian_slots<S>]) {
   nodal_residual_start<S>(d, R);
   for (int l = 0; l < S::n_quad; ++l) {
@@ -108,7 +110,7 @@ inline int nodal_residual_hessians(const typename S::parameters& P, const double
 // (the exact products rounded once, as the generator's unrolled assembly folds them). For
 // large systems, where one assignment per entry would not compile in reasonable time.
 template <class S>
-inline void nodal_tangent_loops(const double (*v)[hessian_slots<S>], double* K) {
+TFEM_FORMS_INLINE void nodal_tangent_loops(const double (*v)[hessian_slots<S>], double* K) {
   constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns;
   for (int c = 0; c < nu * nu; ++c) K[c] = 0.0;
   for (int J = 0; J < S::k; ++J)
@@ -130,13 +132,13 @@ inline void nodal_tangent_loops(const double (*v)[hessian_slots<S>], double* K) 
 
 // The unknowns are the nodal increments themselves.
 template <class S>
-inline int nodal_nodes_from_unknowns(const double* x, double* dz) {
+TFEM_FORMS_INLINE int nodal_nodes_from_unknowns(const double* x, double* dz) {
   for (int i = 0; i < S::n_unknowns; ++i) dz[i] = x[i];
   return 0;
 }
 
 template <class S>
-inline void nodal_unknowns_from_nodes(const double* dz, double* x) {
+TFEM_FORMS_INLINE void nodal_unknowns_from_nodes(const double* dz, double* x) {
   for (int i = 0; i < S::n_unknowns; ++i) x[i] = dz[i];
 }
 

@@ -6,10 +6,12 @@
 // where the runtime's predictor extrapolates the previous element.
 #pragma once
 
+#include "inline.hpp"
+
 namespace tfem::forms {
 
 template <class S>
-inline void shape(double alpha, double* M) {
+TFEM_FORMS_INLINE void shape(double alpha, double* M) {
   constexpr int k = S::k;
   for (int J = 0; J <= k; ++J) {
     double v = S::shape_coefficients[J][k];

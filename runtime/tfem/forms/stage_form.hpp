@@ -9,6 +9,8 @@
 // dq/dt = dH/dp, dp/dt = -dH/dq.
 #pragma once
 
+#include "inline.hpp"
+
 namespace tfem::forms {
 
 // Number of slots of a scheme's Hessian buffers (at least 1: no zero-length arrays).
@@ -17,7 +19,7 @@ constexpr int hessian_slots = S::n_hessian > 0 ? S::n_hessian : 1;
 
 // G[m] = grad H(z_1 + Y_m), m = 1..k. Returns the first fault of gradient.
 template <class S>
-inline int stage_gradients(const typename S::parameters& P, const double* z1, const double* y,
+TFEM_FORMS_INLINE int stage_gradients(const typename S::parameters& P, const double* z1, const double* y,
                            double (*G)[S::n_state]) {
   for (int m = 0; m < S::n_quad; ++m) {
     double zm[S::n_state];
@@ -29,7 +31,7 @@ inline int stage_gradients(const typename S::parameters& P, const double* z1, co
 
 // G[m] and the Hessian entries hs[m] (hessian_pattern) at the stages, for the tangent.
 template <class S>
-inline int stage_gradients_hessians(const typename S::parameters& P, const double* z1, const double* y,
+TFEM_FORMS_INLINE int stage_gradients_hessians(const typename S::parameters& P, const double* z1, const double* y,
                                     double (*G)[S::n_state], double (*hs)[hessian_slots<S>]) {
   for (int m = 0; m < S::n_quad; ++m) {
     double zm[S::n_state];
@@ -41,7 +43,7 @@ inline int stage_gradients_hessians(const typename S::parameters& P, const doubl
 
 // R_l = Y_l - h sum_m a_lm Jmat G_m from the stage gradients G.
 template <class S>
-inline void stage_residual_from_gradients(const double* y, double h, const double (*G)[S::n_state], double* R) {
+TFEM_FORMS_INLINE void stage_residual_from_gradients(const double* y, double h, const double (*G)[S::n_state], double* R) {
   constexpr int n = S::ndof, ns = S::n_state;
   for (int l = 0; l < S::n_quad; ++l)
     for (int i = 0; i < n; ++i) {
@@ -57,7 +59,7 @@ inline void stage_residual_from_gradients(const double* y, double h, const doubl
 
 // The residual R(Y) above.
 template <class S>
-inline int stage_residual(const typename S::parameters& P, const double* z1, const double* y, double h,
+TFEM_FORMS_INLINE int stage_residual(const typename S::parameters& P, const double* z1, const double* y, double h,
                           double* R) {
   double G[S::n_quad][S::n_state];
   if (const int fault = stage_gradients<S>(P, z1, y, G)) return fault;
@@ -69,7 +71,7 @@ inline int stage_residual(const typename S::parameters& P, const double* z1, con
 // The same gradient evaluations as the residual; Lipschitz constant h |a| L for a
 // gradient with Lipschitz constant L.
 template <class S>
-inline int stage_fixed_point_map(const typename S::parameters& P, const double* z1, const double* y, double h,
+TFEM_FORMS_INLINE int stage_fixed_point_map(const typename S::parameters& P, const double* z1, const double* y, double h,
                                  double* phi) {
   constexpr int n = S::ndof, ns = S::n_state;
   double G[S::n_quad][S::n_state];
@@ -92,7 +94,7 @@ inline int stage_fixed_point_map(const typename S::parameters& P, const double* 
 // the generator's one-assignment-per-entry assembly would not compile in reasonable time;
 // the entries are the same doubles.
 template <class S>
-inline void stage_tangent_loops(double h, const double (*hs)[hessian_slots<S>], double* K) {
+TFEM_FORMS_INLINE void stage_tangent_loops(double h, const double (*hs)[hessian_slots<S>], double* K) {
   constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns;
   for (int c = 0; c < nu * nu; ++c) K[c] = 0.0;
   for (int c = 0; c < nu; ++c) K[c * nu + c] = 1.0;
@@ -112,7 +114,7 @@ inline void stage_tangent_loops(double h, const double (*hs)[hessian_slots<S>], 
 
 // Nodal increments d_J = sum_l D_Jl Y_l.
 template <class S>
-inline int stage_nodes_from_unknowns(const double* y, double* dz) {
+TFEM_FORMS_INLINE int stage_nodes_from_unknowns(const double* y, double* dz) {
   for (int J = 0; J < S::k; ++J)
     for (int i = 0; i < S::n_state; ++i) {
       double s = 0.0;
@@ -124,7 +126,7 @@ inline int stage_nodes_from_unknowns(const double* y, double* dz) {
 
 // Y_l = sum_J N_Jl d_J, e.g. of a predictor's nodal increments.
 template <class S>
-inline void stage_unknowns_from_nodes(const double* dz, double* y) {
+TFEM_FORMS_INLINE void stage_unknowns_from_nodes(const double* dz, double* y) {
   for (int l = 0; l < S::n_quad; ++l)
     for (int i = 0; i < S::n_state; ++i) {
       double s = 0.0;

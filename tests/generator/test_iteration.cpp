@@ -1,0 +1,174 @@
+// The generator's side of the iterations: exact inverse tables for the fixed-point maps,
+// what a header for each iteration contains, the loop-based tangent for large systems,
+// and the includes of a generated header.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "element.hpp"
+#include "model.hpp"
+#include "pipeline.hpp"
+#include "quadrature.hpp"
+#include "scheme.hpp"
+
+namespace {
+
+using tfem::emitted_iteration;
+
+bool is_identity_exactly(const GiNaC::matrix& m) {
+  for (unsigned r = 0; r < m.rows(); ++r)
+    for (unsigned c = 0; c < m.cols(); ++c) {
+      const GiNaC::ex e = m(r, c);
+      if (!GiNaC::is_a<GiNaC::numeric>(e) || !GiNaC::ex_to<GiNaC::numeric>(e).is_rational()) return false;
+      if (!(e - (r == c ? 1 : 0)).is_zero()) return false;
+    }
+  return true;
+}
+
+TEST(ExactInverse, AinvTimesAIsTheIdentityInRationals) {
+  for (int k = 1; k <= tfem::max_k; ++k) {
+    const auto s = tfem::assemble(k, tfem::make_rule(tfem::parse_quadrature("gauss:" + std::to_string(k))));
+    const GiNaC::matrix Ai = tfem::exact_inverse(s.A);
+    EXPECT_TRUE(is_identity_exactly(Ai.mul(s.A))) << "k = " << k;
+    EXPECT_TRUE(is_identity_exactly(s.A.mul(Ai))) << "k = " << k;
+  }
+}
+
+TEST(ExactInverse, EinvTimesEIsTheIdentityInRationals) {
+  for (int k = 1; k <= tfem::max_k; ++k) {
+    const auto el = tfem::eliminate(tfem::make_master_element(k));
+    const GiNaC::matrix E = el.E_increments();
+    const GiNaC::matrix Ei = tfem::exact_inverse(E);
+    EXPECT_TRUE(is_identity_exactly(Ei.mul(E))) << "k = " << k;
+    EXPECT_TRUE(is_identity_exactly(E.mul(Ei))) << "k = " << k;
+  }
+}
+
+TEST(ExactInverse, RejectsSingularAndNonRationalMatrices) {
+  GiNaC::matrix singular{{1, 2}, {2, 4}};
+  EXPECT_THROW(tfem::exact_inverse(singular), std::invalid_argument);
+  GiNaC::matrix irrational{{GiNaC::sqrt(GiNaC::ex(2)), 0}, {0, 1}};
+  EXPECT_THROW(tfem::exact_inverse(irrational), std::invalid_argument);
+}
+
+std::string header(const std::string& file, int k, const std::string& quadrature, emitted_iteration it) {
+  const auto m = tfem::read_model_file(std::string(TFEM_SOURCE_DIR) + "/" + file);
+  return tfem::generate(m, k, tfem::parse_quadrature(quadrature), file, tfem::form_request::automatic, it).header;
+}
+
+bool has(const std::string& text, const std::string& word) { return text.find(word) != std::string::npos; }
+
+struct request {
+  const char* file;
+  int k;
+  const char* quadrature;
+  const char* unknowns;  // the header's form, as its `unknowns` says
+};
+
+// Each form once: stage, nodal, eliminated, (26), (47), and the natural full form.
+const request every_form[] = {
+    {"models/pendulum.toml", 2, "gauss:2", "stage increments"},
+    {"models/henon_heiles.toml", 3, "exact", "nodal increments"},
+    {"models/fpu.toml", 2, "gauss:2", "q increments"},
+    {"models/pendulum.toml", 1, "exact", "nodal increments"},
+    {"models/kepler.toml", 1, "discrete-gradient", "nodal increments"},
+    {"models/double_pendulum.toml", 1, "gauss:3", "nodal increments"},
+    {"models/double_pendulum.toml", 1, "midpoint", "stage increments"},
+};
+
+TEST(Iteration, FixedPointHeadersHaveNoHessianAndNoTangent) {
+  for (const auto& r : every_form) {
+    const std::string h = header(r.file, r.k, r.quadrature, emitted_iteration::fixed_point);
+    SCOPED_TRACE(std::string(r.file) + " " + r.quadrature);
+    EXPECT_TRUE(has(h, std::string("unknowns = \"") + r.unknowns + "\""));
+    EXPECT_FALSE(has(h, "gradient_hessian"));
+    EXPECT_FALSE(has(h, "residual_tangent"));
+    EXPECT_FALSE(has(h, "hessian_pattern"));
+    EXPECT_FALSE(has(h, "n_hessian"));
+    EXPECT_FALSE(has(h, "force_jacobian"));
+    EXPECT_TRUE(has(h, "static int fixed_point_map("));
+    EXPECT_TRUE(has(h, "static int residual("));
+    EXPECT_TRUE(has(h, "iteration = \"fixed-point\""));
+    EXPECT_TRUE(has(h, "_fixed_point {"));
+  }
+}
+
+TEST(Iteration, AutomaticAndNewtonHeadersHaveEverything) {
+  for (const auto it : {emitted_iteration::automatic, emitted_iteration::newton})
+    for (const auto& r : every_form) {
+      const std::string h = header(r.file, r.k, r.quadrature, it);
+      SCOPED_TRACE(std::string(r.file) + " " + r.quadrature);
+      EXPECT_TRUE(has(h, "static int fixed_point_map("));
+      EXPECT_TRUE(has(h, "static int residual_tangent("));
+      EXPECT_TRUE(has(h, std::string(r.unknowns) == "q increments" ? "force_jacobian(" : "gradient_hessian("));
+      EXPECT_TRUE(has(h, "iteration = \"" + tfem::iteration_name(it) + "\""));
+    }
+}
+
+TEST(Iteration, SimplifiedNewtonDropsTheTangentOfTheStageFormOnly) {
+  for (const auto& r : every_form) {
+    const std::string h = header(r.file, r.k, r.quadrature, emitted_iteration::simplified_newton);
+    SCOPED_TRACE(std::string(r.file) + " " + r.quadrature);
+    const bool stage = std::string(r.unknowns) == "stage increments";
+    const bool eliminated = std::string(r.unknowns) == "q increments";
+    EXPECT_EQ(has(h, "static int residual_tangent("), !stage);
+    EXPECT_TRUE(has(h, eliminated ? "force_jacobian(" : "gradient_hessian("));
+    if (!eliminated) EXPECT_TRUE(has(h, "hessian_pattern"));
+    if (stage) EXPECT_TRUE(has(h, "static constexpr double a[n_quad][n_quad]"));
+  }
+}
+
+TEST(Iteration, NamesRoundTrip) {
+  for (const auto it : {emitted_iteration::automatic, emitted_iteration::fixed_point,
+                        emitted_iteration::simplified_newton, emitted_iteration::newton})
+    EXPECT_EQ(tfem::parse_iteration(tfem::iteration_name(it)), it);
+  EXPECT_THROW(tfem::parse_iteration("picard"), std::invalid_argument);
+}
+
+TEST(GeneratedHeader, IncludesOnlyTheFormsEigenAndStandardHeaders) {
+  const std::regex include("#include <([^>]+)>");
+  for (const auto& r : every_form) {
+    const std::string h = header(r.file, r.k, r.quadrature, emitted_iteration::automatic);
+    EXPECT_FALSE(has(h, "#include \""));
+    for (auto i = std::sregex_iterator(h.begin(), h.end(), include); i != std::sregex_iterator(); ++i) {
+      const std::string name = (*i)[1];
+      const bool ok = name.rfind("tfem/forms/", 0) == 0 || name == "Eigen/Dense" || name == "array" || name == "cmath";
+      EXPECT_TRUE(ok) << r.file << ": #include <" << name << ">";
+    }
+  }
+}
+
+// A Hamiltonian N-body model in the plane, n = 2 nb degrees of freedom.
+std::string nbody_model(int nb) {
+  std::ostringstream os;
+  os << "name = \"nbody" << nb << "\"\nhamiltonian = \"";
+  for (int i = 0; i < nb; ++i) os << (i ? " + " : "") << "(u" << i << "^2 + v" << i << "^2)/2";
+  for (int i = 0; i < nb; ++i)
+    for (int j = i + 1; j < nb; ++j) os << " - G/sqrt((x" << i << " - x" << j << ")^2 + (y" << i << " - y" << j << ")^2)";
+  os << "\"\n[parameters]\nG = 1.0\n[coordinates]\nq = [";
+  for (int i = 0; i < nb; ++i) os << (i ? ", " : "") << "\"x" << i << "\", \"y" << i << "\"";
+  os << "]\np = [";
+  for (int i = 0; i < nb; ++i) os << (i ? ", " : "") << "\"u" << i << "\", \"v" << i << "\"";
+  os << "]\n[initial]\nq = [";
+  for (int i = 0; i < nb; ++i) os << (i ? ", " : "") << "\"" << i << "\", \"" << (i * i) % 7 << "\"";
+  os << "]\np = [";
+  for (int i = 0; i < nb; ++i) os << (i ? ", " : "") << "\"0\", \"0\"";
+  os << "]\n";
+  return os.str();
+}
+
+TEST(LoopTangent, LargeSystemsGetLoopsSmallOnesUnrolledAssignments) {
+  // 8 bodies in the plane: n_state = 32; cG(2) gauss:2 has 64 unknowns (unrolled), 9 bodies 72 (loops).
+  for (const int nb : {8, 9}) {
+    const auto m = tfem::read_model_string(nbody_model(nb), "nbody.toml");
+    const auto g = tfem::generate(m, 2, tfem::parse_quadrature("gauss:2"), "nbody.toml");
+    const bool loops = 2 * 4 * nb > tfem::max_unrolled_unknowns;
+    EXPECT_EQ(has(g.header, "stage_tangent_loops<scheme>"), loops) << nb << " bodies";
+    EXPECT_EQ(has(g.header, "    K[0] = "), !loops) << nb << " bodies";
+    EXPECT_EQ(has(g.header, "assembled by the loops of runtime/tfem/forms"), loops) << nb << " bodies";
+  }
+}
+
+}  // namespace
