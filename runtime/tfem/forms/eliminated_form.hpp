@@ -16,7 +16,7 @@ namespace tfem::forms {
 
 // q(xi_l) = q_1 + sum_J N_Jl Dq_J.
 template <class S>
-TFEM_FORMS_INLINE void eliminated_stage_value(int l, const double* z1, const double* x, double* ql) {
+inline void eliminated_stage_value(int l, const double* z1, const double* x, double* ql) {
   for (int i = 0; i < S::ndof; ++i) {
     double s = 0.0;
     for (int J = 0; J < S::k; ++J) s += S::N[J][l] * x[J * S::ndof + i];
@@ -26,7 +26,7 @@ TFEM_FORMS_INLINE void eliminated_stage_value(int l, const double* z1, const dou
 
 // R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1: the linear part (R1 + K1 q^ of Tables II-IV).
 template <class S>
-TFEM_FORMS_INLINE void eliminated_residual_start(const typename S::parameters& P, const double* z1, const double* x, double h,
+inline void eliminated_residual_start(const typename S::parameters& P, const double* z1, const double* x, double h,
                                       double* R, double (&Mc)[S::ndof][S::ndof]) {
   constexpr int n = S::ndof;
   S::mass_matrix(P, Mc);
@@ -44,7 +44,7 @@ TFEM_FORMS_INLINE void eliminated_residual_start(const typename S::parameters& P
 
 // The residual (Tables II-IV, (a)).
 template <class S>
-TFEM_FORMS_INLINE int eliminated_residual(const typename S::parameters& P, const double* z1, const double* x, double h,
+inline int eliminated_residual(const typename S::parameters& P, const double* z1, const double* x, double h,
                                double* R) {
   constexpr int n = S::ndof;
   double Mc[n][n];
@@ -64,7 +64,7 @@ TFEM_FORMS_INLINE int eliminated_residual(const typename S::parameters& P, const
 // force evaluations as the residual. Returns 1 if M is not positive definite
 // (mass_matrix_inverse).
 template <class S>
-TFEM_FORMS_INLINE int eliminated_fixed_point_map(const typename S::parameters& P, const double* z1, const double* x, double h,
+inline int eliminated_fixed_point_map(const typename S::parameters& P, const double* z1, const double* x, double h,
                                       double* phi) {
   constexpr int n = S::ndof;
   double Mi[n][n];
@@ -98,7 +98,7 @@ TFEM_FORMS_INLINE int eliminated_fixed_point_map(const typename S::parameters& P
 // Residual and exact tangent (Tables II-IV, (b)): K = K1 + h sum_l W_Il N_Jl d2V/dq2
 // (column-major).
 template <class S>
-TFEM_FORMS_INLINE int eliminated_residual_tangent(const typename S::parameters& P, const double* z1, const double* x,
+inline int eliminated_residual_tangent(const typename S::parameters& P, const double* z1, const double* x,
                                        double h, double* R, double* K) {
   constexpr int n = S::ndof, nu = S::n_unknowns;
   double Mc[n][n];
@@ -125,7 +125,7 @@ TFEM_FORMS_INLINE int eliminated_residual_tangent(const typename S::parameters& 
 // Nodal increments dz_J = z_J - z_1 (layout dz[(J-2) * n_state + i]) from the unknowns:
 // the momentum updates of Tables II-IV, (c).
 template <class S>
-TFEM_FORMS_INLINE int eliminated_nodes_from_unknowns(const typename S::parameters& P, const double* z1, const double* x,
+inline int eliminated_nodes_from_unknowns(const typename S::parameters& P, const double* z1, const double* x,
                                           double h, double* dz) {
   constexpr int n = S::ndof, ns = S::n_state;
   double Mc[n][n];
@@ -149,7 +149,7 @@ TFEM_FORMS_INLINE int eliminated_nodes_from_unknowns(const typename S::parameter
 
 // The unknowns (the q increments) of given nodal increments, e.g. a predictor's.
 template <class S>
-TFEM_FORMS_INLINE void eliminated_unknowns_from_nodes(const double* dz, double* x) {
+inline void eliminated_unknowns_from_nodes(const double* dz, double* x) {
   for (int J = 0; J < S::k; ++J)
     for (int i = 0; i < S::ndof; ++i) x[J * S::ndof + i] = dz[J * S::n_state + i];
 }

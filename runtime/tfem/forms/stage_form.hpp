@@ -31,7 +31,7 @@ TFEM_FORMS_INLINE int stage_gradients(const typename S::parameters& P, const dou
 
 // G[m] and the Hessian entries hs[m] (hessian_pattern) at the stages, for the tangent.
 template <class S>
-TFEM_FORMS_INLINE int stage_gradients_hessians(const typename S::parameters& P, const double* z1, const double* y,
+inline int stage_gradients_hessians(const typename S::parameters& P, const double* z1, const double* y,
                                     double (*G)[S::n_state], double (*hs)[hessian_slots<S>]) {
   for (int m = 0; m < S::n_quad; ++m) {
     double zm[S::n_state];
@@ -43,7 +43,7 @@ TFEM_FORMS_INLINE int stage_gradients_hessians(const typename S::parameters& P, 
 
 // R_l = Y_l - h sum_m a_lm Jmat G_m from the stage gradients G.
 template <class S>
-TFEM_FORMS_INLINE void stage_residual_from_gradients(const double* y, double h, const double (*G)[S::n_state], double* R) {
+inline void stage_residual_from_gradients(const double* y, double h, const double (*G)[S::n_state], double* R) {
   constexpr int n = S::ndof, ns = S::n_state;
   for (int l = 0; l < S::n_quad; ++l)
     for (int i = 0; i < n; ++i) {
@@ -94,7 +94,7 @@ TFEM_FORMS_INLINE int stage_fixed_point_map(const typename S::parameters& P, con
 // the generator's one-assignment-per-entry assembly would not compile in reasonable time;
 // the entries are the same doubles.
 template <class S>
-TFEM_FORMS_INLINE void stage_tangent_loops(double h, const double (*hs)[hessian_slots<S>], double* K) {
+inline void stage_tangent_loops(double h, const double (*hs)[hessian_slots<S>], double* K) {
   constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns;
   for (int c = 0; c < nu * nu; ++c) K[c] = 0.0;
   for (int c = 0; c < nu; ++c) K[c * nu + c] = 1.0;
