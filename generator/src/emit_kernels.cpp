@@ -505,7 +505,11 @@ void header_writer::mass_matrix_inverse() {
   try {
     Mi = M.inverse();
   } catch (const std::exception&) {
-    throw std::invalid_argument("[natural] mass_matrix: the constant mass matrix is singular");
+    // Singular for every parameter value: the fault is reported at run time, like the
+    // other forms' singular mass matrices.
+    out_ << "  // M^-1 of the constant mass matrix: M is singular (the generator found no inverse).\n"
+         << "  static int mass_matrix_inverse(const parameters&, double (&)[ndof][ndof]) { return 1; }\n\n";
+    return;
   }
   symbol_namer names(m_);
   cse_program prog(names.callback());
