@@ -166,11 +166,11 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
   // Every runtime header (sorted, so the key does not depend on directory order) and the
   // runner: a header added to runtime/tfem/ cannot be left out of the key by accident.
   std::vector<fs::path> sources;
-  for (const auto& entry : fs::directory_iterator(rt / "tfem"))
+  for (const auto& entry : fs::recursive_directory_iterator(rt / "tfem"))  // also tfem/forms/
     if (entry.is_regular_file()) sources.push_back(entry.path());
   std::sort(sources.begin(), sources.end());
   sources.push_back(rt / "runner" / "runner.cpp");
-  for (const auto& f : sources) content += f.filename().string() + "\n" + slurp(f);
+  for (const auto& f : sources) content += fs::relative(f, rt).string() + "\n" + slurp(f);
   std::string cmdline = cxx;
   for (const auto& f : flags) cmdline += " " + f;
   content += cmdline;

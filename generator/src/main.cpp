@@ -278,6 +278,9 @@ int main(int argc, char** argv) {
     int k;
     quadrature_spec q;
     resolve(m, choice, k, q);
+    // The header holds only what the iteration uses (emit.hpp); "auto" is all of it.
+    const emitted_iteration iteration =
+        iteration_text == "auto" ? emitted_iteration::automatic : parse_iteration(iteration_text);
     const form_request form = form_text == "full"         ? form_request::full
                               : form_text == "eliminated" ? form_request::eliminated
                                                           : form_request::automatic;
@@ -285,7 +288,7 @@ int main(int argc, char** argv) {
     // model's [scene], name the file and the key instead.
     auto generate_named = [&]() {
       try {
-        return generate(m, k, q, label.empty() ? model_path : label, form);
+        return generate(m, k, q, label.empty() ? model_path : label, form, iteration);
       } catch (const std::invalid_argument& e) {
         std::string msg = e.what();
         auto from_scene = [&](const std::string& opt, const std::string& key, bool given) {
