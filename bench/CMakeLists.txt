@@ -52,14 +52,28 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
   tfem_add_stepper(wp_pendulum_k1_exact MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE exact)
   list(APPEND wp_steppers wp_pendulum_k1_exact)
 
+  # `--only fixed-point`: cG(2) gauss:2 on the pendulum (both forms) and the outer solar system.
+  # TODO(when tfem_add_stepper has ITERATION): ITERATION fixed-point here.
+  foreach(model pendulum_natural solar_system)
+    tfem_add_stepper(wp_${model}_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K 2 QUADRATURE gauss:2)
+    list(APPEND wp_steppers wp_${model}_k2_gauss_2)
+  endforeach()
+
   add_executable(tfem_bench
     main.cpp sweeps.cpp timing.cpp reference.cpp
     tfem_pendulum.cpp tfem_double_pendulum.cpp
     peers_odeint.cpp peers_cvode.cpp
-    handwritten_compare.cpp
+    handwritten_compare.cpp fixed_point_compare.cpp
+    scaling.cpp scaling_models.cpp
     output_csv_plot.cpp output_summary.cpp)
   target_include_directories(tfem_bench PRIVATE ${SUNDIALS_CVODE_INCLUDE})
-  target_link_libraries(tfem_bench PRIVATE ${wp_steppers} Boost::headers ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB})
+  target_link_libraries(tfem_bench PRIVATE ${wp_steppers} nlohmann_json::nlohmann_json Boost::headers ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB})
+  # `--only scaling` generates models, runs `tfem gen` and compiles bench/scaling_driver.cpp
+  # against the runtime at run time, with the flags of the runner cache.
+  target_compile_definitions(tfem_bench PRIVATE
+    TFEM_BENCH_TFEM="$<TARGET_FILE:tfem>"
+    TFEM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TFEM_BENCH_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
   # One leg of the generated / hand-written comparison per run, for callgrind
   # (tools/profile-handwritten.sh).

@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <string>
 
+#include "fixed_point_compare.hpp"
 #include "handwritten_compare.hpp"
 #include "output.hpp"
 #include "peers.hpp"
 #include "reference.hpp"
+#include "scaling.hpp"
 #include "tfem_runs.hpp"
 #include "timing.hpp"
 
@@ -21,9 +23,12 @@ using namespace bench;
 
 int usage() {
   std::fprintf(stderr,
-               "usage: tfem bench [--quick] [--out DIR] [--only work-precision|handwritten]\n"
-               "  --quick  fewer settings and one timing repetition (a few minutes at most)\n"
-               "  --out    output directory (default tfem-out/bench)\n");
+               "usage: tfem bench [--quick] [--out DIR] [--only work-precision|handwritten|fixed-point|scaling]\n"
+               "  --quick  fewer settings and one timing repetition (a few minutes at most);\n"
+               "           for scaling: the smallest sizes only (a smoke test)\n"
+               "  --out    output directory (default tfem-out/bench)\n"
+               "  --only   one part: work-precision, handwritten, fixed-point (generated vs hand-written\n"
+               "           fixed-point Gauss), scaling (cost against system size; not part of the default run)\n");
   return 2;
 }
 
@@ -57,6 +62,8 @@ int main(int argc, char** argv) {
       dir = argv[++i];
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
+      if (only != "work-precision" && only != "handwritten" && only != "fixed-point" && only != "scaling")
+        return usage();
     } else {
       return usage();
     }
@@ -107,7 +114,16 @@ int main(int argc, char** argv) {
     compare_evaluations(opt, dir);
   }
 
+  if (only.empty() || only == "fixed-point") compare_fixed_point(opt, dir);
+
+  // Scaling generates and compiles a dozen steppers (minutes): only when asked for.
+  int scaling_status = 0;
+  if (only == "scaling") {
+    if (opt.quick) opt.min_seconds = 0.05;
+    scaling_status = run_scaling(opt, dir);
+  }
+
   if (only.empty()) write_summary(records, refs, hand, dir + "/summary.md");
   std::printf("\ntfem_bench: %.0f s CPU; results in %s\n", cpu_now() - start, dir.c_str());
-  return 0;
+  return scaling_status;
 }
