@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -93,6 +94,8 @@ struct model_row {
   double gen_wall = NAN, gen_cpu = NAN, compile_wall = NAN, compile_cpu = NAN;
   double gradient_ns = NAN;
   bool built = false;
+  bool stack_limit_lifted = false;  // compiled with -DEIGEN_STACK_ALLOCATION_LIMIT=0 (see measure)
+  double failed_compile_wall = 0.0, failed_compile_cpu = 0.0;  // the refused first attempt
   std::string failure;
   std::vector<iteration_row> runs;
 };
@@ -141,11 +144,22 @@ model_row measure(const scaling_model& m, int k, const sweep_options& opt, const
   const std::string src = TFEM_BENCH_SOURCE_DIR;
   const std::string ns = "tfem_generated::" + m.name + "_k" + std::to_string(k) + "_gauss_" + std::to_string(k);
   // The runner cache's flags (generator/src/build_cache.cpp), plus bench/ for iterations.hpp.
-  const process_result cc = run_process({cxx(), "-std=c++17", "-O2", "-DNDEBUG", "-I", src + "/runtime", "-I",
-                                         TFEM_BENCH_EIGEN_INCLUDE, "-I", src + "/bench", "-I", dir.string(),
-                                         "-DTFEM_SCHEME_HEADER=\"" + id + ".hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme",
-                                         src + "/bench/scaling_driver.cpp", "-o", driver.string()},
-                                        true);
+  std::vector<std::string> compile = {cxx(), "-std=c++17", "-O2", "-DNDEBUG", "-I", src + "/runtime", "-I",
+                                      TFEM_BENCH_EIGEN_INCLUDE, "-I", src + "/bench", "-I", dir.string(),
+                                      "-DTFEM_SCHEME_HEADER=\"" + id + ".hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme",
+                                      src + "/bench/scaling_driver.cpp", "-o", driver.string()};
+  process_result cc = run_process(compile, true);
+  // Above 128 KiB (n_unknowns > 128) Eigen refuses the runtime's fixed-size tangent on the
+  // stack; the runner cache fails there. Measured anyway, with Eigen's limit lifted (the
+  // default 8 MiB stack holds it), and said so.
+  if (cc.status != 0 && cc.output.find("OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG") != std::string::npos) {
+    std::printf(" (Eigen's stack limit, again with -DEIGEN_STACK_ALLOCATION_LIMIT=0)");
+    compile.insert(compile.begin() + 4, "-DEIGEN_STACK_ALLOCATION_LIMIT=0");
+    const double first_wall = cc.wall_seconds, first_cpu = cc.cpu_seconds;
+    cc = run_process(compile, true);
+    row.stack_limit_lifted = true;
+    row.failed_compile_wall = first_wall, row.failed_compile_cpu = first_cpu;
+  }
   row.compile_wall = cc.wall_seconds, row.compile_cpu = cc.cpu_seconds;
   if (cc.status != 0) {
     row.failure = "compiling the driver failed";
@@ -287,28 +301,28 @@ void write_plot(const std::vector<model_row>& rows, const std::string& dir) {
     std::fprintf(stderr, "tfem_bench: gnuplot failed on %s/scaling.gp (the script is there)\n", dir.c_str());
 }
 
-void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt, const std::string& dir) {
+void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt, const std::string& dir, bool print) {
   std::ofstream csv(dir + "/scaling.csv");
   csv << "family,model,size,n_state,k,form,n_unknowns,h,steps,gen_wall_s,gen_cpu_s,compile_wall_s,compile_cpu_s,"
          "gradient_ns,iteration,available,ok,ns_per_step,sweeps_per_step,iterations_per_step,evaluations_per_step,"
-         "steps_fixed_point,steps_simplified_newton,steps_newton,fixed_point_over_sweeps_k_gradient\n";
+         "steps_fixed_point,steps_simplified_newton,steps_newton,fixed_point_over_sweeps_k_gradient,eigen_stack_limit_lifted\n";
   char line[1024];
   for (const auto& r : rows) {
     if (!r.built) {
-      std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,,,%g,%ld,%.3f,%.3f,%.3f,%.3f,,,0,0,,,,,,,,\n", r.model.family.c_str(),
+      std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,,,%g,%ld,%.3f,%.3f,%.3f,%.3f,,,0,0,,,,,,,,,%d\n", r.model.family.c_str(),
                     r.model.name.c_str(), r.model.size, r.model.n_state, r.k, r.model.h, r.steps, r.gen_wall, r.gen_cpu,
-                    r.compile_wall, r.compile_cpu);
+                    r.compile_wall, r.compile_cpu, r.stack_limit_lifted ? 1 : 0);
       csv << line;
       continue;
     }
     for (const auto& ir : r.runs) {
       std::snprintf(line, sizeof line,
-                    "%s,%s,%d,%d,%d,%s,%d,%g,%ld,%.3f,%.3f,%.3f,%.3f,%.2f,%s,%d,%d,%.1f,%.3f,%.3f,%.3f,%g,%g,%g,%.3f\n",
+                    "%s,%s,%d,%d,%d,%s,%d,%g,%ld,%.3f,%.3f,%.3f,%.3f,%.2f,%s,%d,%d,%.1f,%.3f,%.3f,%.3f,%g,%g,%g,%.3f,%d\n",
                     r.model.family.c_str(), r.model.name.c_str(), r.model.size, r.model.n_state, r.k, r.form.c_str(),
                     r.n_unknowns, r.model.h, r.steps, r.gen_wall, r.gen_cpu, r.compile_wall, r.compile_cpu, r.gradient_ns,
                     ir.iteration.c_str(), ir.available ? 1 : 0, ir.ok ? 1 : 0, ir.ns_per_step, ir.sweeps_per_step,
                     ir.iterations_per_step, ir.evaluations_per_step, ir.steps_by_kind[1], ir.steps_by_kind[2],
-                    ir.steps_by_kind[3], fixed_point_overhead(r, ir));
+                    ir.steps_by_kind[3], fixed_point_overhead(r, ir), r.stack_limit_lifted ? 1 : 0);
       csv << line;
     }
   }
@@ -334,35 +348,55 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
         "freedom. gen and compile are wall times of the two child processes on the shared 2-core machine.\n"
         "grad: one gradient evaluation (dV/dq) alone; fp / (sweeps k grad): fixed-point time per step over\n"
         "sweeps x k x grad (target <= 1.3).\n\n";
-  md << "| model | k | n | form | unknowns | steps | gen [s] | compile [s] | grad [ns] | iteration | ns/step | "
-        "sweeps/step | solves/step | fp / (sweeps k grad) |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md << "| model | k | n | unknowns | steps | gen [s] (CPU) | compile [s] (CPU) | grad [ns] |";
+  for (const auto i : all_iterations) md << " " << iteration_name(i) << " ns/step (sweeps, solves) |";
+  md << " fp / (sweeps k grad) |\n| --- | --- | --- | --- | --- | --- | --- | --- |";
+  for (std::size_t i = 0; i < std::size(all_iterations); ++i) md << " --- |";
+  md << " --- |\n";
   for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "| %s%s | %d | %d | %d | %ld | %.1f (%.1f) | %.1f (%.1f) | %.1f |", r.model.name.c_str(),
+                  r.stack_limit_lifted ? " (*)" : "",
+                  r.k, r.model.n_state, r.n_unknowns, r.steps, r.gen_wall, r.gen_cpu, r.compile_wall, r.compile_cpu,
+                  r.gradient_ns);
+    md << line;
     if (!r.built) {
-      std::snprintf(line, sizeof line, "| %s | %d | %d | | | | %.1f | %.1f | | %s | | | | |\n", r.model.name.c_str(), r.k,
-                    r.model.n_state, r.gen_wall, r.compile_wall, r.failure.substr(0, 120).c_str());
-      md << line;
+      md << " " << r.failure.substr(0, 120) << " |";
+      for (std::size_t i = 1; i < std::size(all_iterations); ++i) md << " |";
+      md << " |\n";
       continue;
     }
-    for (const auto& ir : r.runs) {
-      std::string status;
-      if (!ir.available) status = " (not in this runtime)";
-      else if (!ir.ok) status = " FAILED: " + ir.message;
-      const double overhead = fixed_point_overhead(r, ir);
-      char fp[32] = "";
-      if (std::isfinite(overhead)) std::snprintf(fp, sizeof fp, "%.2f", overhead);
-      std::snprintf(line, sizeof line, "| %s | %d | %d | %s | %d | %ld | %.1f | %.1f | %.1f | %s%s | %.0f | %.2f | %.2f | %s |\n",
-                    r.model.name.c_str(), r.k, r.model.n_state, r.form.c_str(), r.n_unknowns, r.steps, r.gen_wall,
-                    r.compile_wall, r.gradient_ns, ir.iteration.c_str(), status.c_str(), ir.ns_per_step,
-                    ir.sweeps_per_step, ir.iterations_per_step, fp);
-      md << line;
+    double overhead = NAN;
+    for (const auto i : all_iterations) {
+      const iteration_row* ir = nullptr;
+      for (const auto& x : r.runs)
+        if (x.iteration == iteration_name(i)) ir = &x;
+      if (!ir || !ir->available) md << " n/a |";
+      else if (!ir->ok) md << " FAILED: " << ir->message << " |";
+      else {
+        std::snprintf(line, sizeof line, " %.0f (%.2f, %.2f) |", ir->ns_per_step, ir->sweeps_per_step,
+                      ir->iterations_per_step);
+        md << line;
+        if (i == iteration::fixed_point) overhead = fixed_point_overhead(r, *ir);
+      }
     }
+    if (std::isfinite(overhead)) std::snprintf(line, sizeof line, " %.2f |\n", overhead);
+    else std::snprintf(line, sizeof line, " |\n");
+    md << line;
   }
+  bool lifted = false;
+  for (const auto& r : rows) lifted = lifted || r.stack_limit_lifted;
+  if (lifted)
+    md << "\n(*) The standard flags fail: the runtime's fixed-size tangent (n_unknowns^2 doubles) exceeds\n"
+        "Eigen's 128 KiB stack allocation limit (OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG), so `tfem run` and\n"
+        "`tfem_add_stepper` cannot build this model today. Compiled again with\n"
+        "-DEIGEN_STACK_ALLOCATION_LIMIT=0 to measure it; compile time is that second compilation.\n";
+  md << "\nn/a: the runtime measured has no such iteration. The iteration counts are per step:\n"
+        "fixed-point sweeps and linear solves (Newton or simplified-Newton iterations).\n";
 
   // Exponents: ns/step ~ n^p per family and iteration (k = 2), and of gen + compile.
   md << "\n## Fitted exponents (least squares on log-log, k = 2)\n\n"
         "| family | quantity | exponent p (cost ~ n^p) | sizes n |\n| --- | --- | --- | --- |\n";
-  std::printf("\nexponents (cost ~ n^p, k = 2):\n");
+  if (print) std::printf("\nexponents (cost ~ n^p, k = 2):\n");
   for (const std::string family : {"fpu", "nbody"}) {
     auto emit = [&](const std::string& what, const std::vector<double>& x, const std::vector<double>& y) {
       std::string sizes;
@@ -370,7 +404,7 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
       const double p = loglog_slope(x, y);
       std::snprintf(line, sizeof line, "| %s | %s | %.2f | %s |\n", family.c_str(), what.c_str(), p, sizes.c_str());
       md << line;
-      std::printf("  %-6s %-32s p = %5.2f  (n = %s)\n", family.c_str(), what.c_str(), p, sizes.c_str());
+      if (print) std::printf("  %-6s %-32s p = %5.2f  (n = %s)\n", family.c_str(), what.c_str(), p, sizes.c_str());
     };
     for (const auto i : all_iterations) {
       std::vector<double> x, y;
@@ -436,8 +470,9 @@ int run_scaling(const sweep_options& opt, const std::string& dir) {
   std::vector<model_row> rows;
   for (const auto& [model, k] : plan) {
     rows.push_back(measure(model, k, opt, root));
-    write_outputs(rows, opt, dir);  // partial results survive
+    write_outputs(rows, opt, dir, false);  // partial results survive
   }
+  write_outputs(rows, opt, dir, true);
   write_plot(rows, dir);
   bool all = true;
   for (const auto& r : rows) all = all && r.built;
