@@ -12,7 +12,7 @@
 // Z <- c h v_0 + h^2 abar F(Z), starting from the previous step's collocation polynomial
 // (the polynomial of degree s through (0, q_0), (c_i, Q_i), continued to the new stages;
 // explicit Euler c_i h v_0 on the first step), until the increment of a sweep is at
-// round-off or stops decreasing, at most max_sweeps sweeps. q and v are summed with
+// round-off or stops decreasing (below a small bound), at most max_sweeps sweeps. q and v are summed with
 // compensation (Kahan), as GNI_IRK2 does.
 //
 // The tableau of any s is computed once (Gauss nodes by Newton on the Legendre polynomial,
@@ -96,6 +96,9 @@ class hand_fixed_point_gauss {
   static constexpr int n = Problem::ndof;
   static constexpr int stages = S;
   int max_sweeps = 100;
+  // An increment that stops decreasing ends the iteration only below stall_limit * max(1, |q|)
+  // (the runtime's Newton increment tolerance).
+  double stall_limit = 1e-10;
 
   explicit hand_fixed_point_gauss(Problem problem = {}) : problem_(problem) {}
 
@@ -150,12 +153,12 @@ class hand_fixed_point_gauss {
         report.converged = false;
         return report;
       }
-      // Round-off reached, or no longer decreasing (the rounding of F takes over).
-      if (delta <= roundoff || (report.sweeps > 1 && delta >= previous)) break;
+      // Round-off reached, or no longer decreasing although small (the rounding of F takes
+      // over); a growing increment above that is divergence: sweep on, up to max_sweeps.
+      if (delta <= roundoff || (report.sweeps > 1 && delta >= previous && delta <= stall_limit * scale)) break;
       if (report.sweeps >= max_sweeps) {
-        report.converged = delta <= 1e3 * roundoff;  // stalled just above round-off: accept
-        if (!report.converged) return report;
-        break;
+        report.converged = false;
+        return report;
       }
       previous = delta;
     }
