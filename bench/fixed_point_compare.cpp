@@ -86,7 +86,14 @@ fixed_point_row compare(const char* problem, double h, long n, const sweep_optio
   row.generated = std::string("cG(2) gauss:2, ") + Scheme::form;
   row.h = h;
   row.steps = n;
-  row.iteration = select_iteration(options, iteration::fixed_point) ? "fixed-point" : "newton (no fixed point in this runtime)";
+  if (!select_iteration(options, iteration::fixed_point)) {
+    row.iteration = "newton (no fixed point in this runtime)";
+  } else if (!stepper_supports<tfem::cg_stepper<Scheme>>(iteration::fixed_point)) {
+    select_iteration(options, iteration::newton);
+    row.iteration = "newton (no fixed point for this header)";
+  } else {
+    row.iteration = "fixed-point";
+  }
   leg gen, hand;
   // A first, untimed run of each gives the counts and the final states; then the timings,
   // alternating.

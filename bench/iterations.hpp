@@ -51,6 +51,11 @@ template <class R, class = void>
 struct has_steps_by_kind : std::false_type {};
 template <class R>
 struct has_steps_by_kind<R, std::void_t<decltype(std::declval<const R&>().steps_by_kind[0])>> : std::true_type {};
+template <class Stepper, class Options, class = void>
+struct has_supports : std::false_type {};
+template <class Stepper, class Options>
+struct has_supports<Stepper, Options, std::void_t<decltype(Stepper::supports(std::declval<Options&>().iteration))>>
+    : std::true_type {};
 }  // namespace detail
 
 constexpr bool runtime_has_iterations = detail::has_iteration_member<tfem::newton_options>::value;
@@ -64,6 +69,19 @@ bool select_iteration(Options& options, iteration i) {
   } else {
     (void)options;
     return i == iteration::newton;
+  }
+}
+
+// Whether the stepper's scheme can run iteration i (cg_stepper::supports: e.g. the fixed
+// point needs the header's fixed_point_map in the eliminated form).
+template <class Stepper, class Options = tfem::newton_options>
+bool stepper_supports(iteration i) {
+  if constexpr (detail::has_supports<Stepper, Options>::value) {
+    using kind = std::remove_reference_t<decltype(std::declval<Options&>().iteration)>;
+    return Stepper::supports(static_cast<kind>(static_cast<int>(i)));
+  } else {
+    Options o;
+    return select_iteration(o, i);
   }
 }
 

@@ -80,7 +80,7 @@ process_result run_process(const std::vector<std::string>& argv, bool merge_stde
 struct iteration_row {
   std::string iteration;
   bool available = false, ok = false;
-  std::string message;
+  std::string message, why_not;
   double ns_per_step = NAN, iterations_per_step = NAN, sweeps_per_step = NAN, evaluations_per_step = NAN;
   double steps_by_kind[4] = {0, 0, 0, 0};
 };
@@ -190,6 +190,7 @@ model_row measure(const scaling_model& m, int k, const sweep_options& opt, const
       iteration_row ir;
       ir.iteration = r.at("iteration").get<std::string>();
       ir.available = r.at("available").get<bool>();
+      ir.why_not = r.at("why_not").get<std::string>();
       if (ir.available) {
         ir.ok = r.at("ok").get<bool>();
         ir.message = r.at("message").get<std::string>();
@@ -283,7 +284,7 @@ void write_plot(const std::vector<model_row>& rows, const std::string& dir) {
   gp << "set terminal pngcairo size 1400,600 font ',11'\n"
      << "set output 'scaling.png'\n"
      << "set multiplot layout 1,2 title 'tfem bench --only scaling: cG(2) gauss:2, FPU chain (h = 0.01) and N-body (h = 10 d)' noenhanced\n"
-     << "set logscale xy\nset grid\nset key top left noenhanced\n"
+     << "set logscale xy\nset grid\nset key bottom right noenhanced\n"
      << "set xlabel 'state size n = 2 x degrees of freedom'\n"
      << "set ylabel 'CPU time per step [ns]'\nset title 'cost per step'\n";
   gp << "plot ";
@@ -370,7 +371,7 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
       const iteration_row* ir = nullptr;
       for (const auto& x : r.runs)
         if (x.iteration == iteration_name(i)) ir = &x;
-      if (!ir || !ir->available) md << " n/a |";
+      if (!ir || !ir->available) md << " n/a" << (ir && ir->why_not == "not supported by this header" ? " (header)" : "") << " |";
       else if (!ir->ok) md << " FAILED: " << ir->message << " |";
       else {
         std::snprintf(line, sizeof line, " %.0f (%.2f, %.2f) |", ir->ns_per_step, ir->sweeps_per_step,
@@ -390,7 +391,9 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
         "Eigen's 128 KiB stack allocation limit (OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG), so `tfem run` and\n"
         "`tfem_add_stepper` cannot build this model today. Compiled again with\n"
         "-DEIGEN_STACK_ALLOCATION_LIMIT=0 to measure it; compile time is that second compilation.\n";
-  md << "\nn/a: the runtime measured has no such iteration. The iteration counts are per step:\n"
+  md << "\nn/a: the runtime measured has no such iteration; n/a (header): the generated header does not\n"
+        "support it (the fixed point of the eliminated form needs the header's fixed_point_map).\n"
+        "The iteration counts are per step: "
         "fixed-point sweeps and linear solves (Newton or simplified-Newton iterations).\n";
 
   // Exponents: ns/step ~ n^p per family and iteration (k = 2), and of gen + compile.

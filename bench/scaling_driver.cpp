@@ -100,8 +100,11 @@ int main(int argc, char** argv) {
       return 2;
     }
     tfem::newton_options options;
-    const bool available = bench::select_iteration(options, kind);
-    std::printf("%s{\"iteration\": \"%s\", \"available\": %s", a > 5 ? ", " : "", argv[a], available ? "true" : "false");
+    const bool in_runtime = bench::select_iteration(options, kind);
+    const bool available = in_runtime && bench::stepper_supports<stepper_type>(kind);
+    std::printf("%s{\"iteration\": \"%s\", \"available\": %s, \"why_not\": \"%s\"", a > 5 ? ", " : "", argv[a],
+                available ? "true" : "false",
+                available ? "" : in_runtime ? "not supported by this header" : "not in this runtime");
     if (!available) {
       std::printf("}");
       continue;
