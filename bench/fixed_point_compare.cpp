@@ -16,6 +16,7 @@
 #include "wp_pendulum_k2_gauss_2.hpp"
 #include "wp_pendulum_natural_k2_gauss_2.hpp"
 #include "wp_solar_system_k2_gauss_2.hpp"
+#include "wp_solar_system_k2_gauss_2_full.hpp"
 
 namespace bench {
 namespace {
@@ -137,7 +138,8 @@ void write_markdown(const std::vector<fixed_point_row>& rows, const sweep_option
         "summation). `pendulum` is models/pendulum.toml (Hamiltonian form: the generated fixed point\n"
         "iterates on the stages of (q, p)); `pendulum_natural` the same H as a natural system\n"
         "(models/pendulum_natural.toml: the generated stepper eliminates the momenta, as the\n"
-        "hand-written one does); `solar_system` models/solar_system.toml (18 coordinates).\n"
+        "hand-written one does); `solar_system` models/solar_system.toml (18 coordinates), generated in\n"
+        "the eliminated form (the default) and with `--form full`.\n"
         "ratio = generated / hand-written ns per step; per sweep = the same per fixed-point sweep.\n"
         "|dq|, |dp|: max-norm difference of the final states (p = M v for the hand-written one).\n\n"
         "| problem | generated | iteration | h | steps | generated ns/step | sweeps/step | hand-written ns/step | sweeps/step | ratio | ratio per sweep | \\|dq\\| | \\|dp\\| |\n"
@@ -163,6 +165,7 @@ std::vector<fixed_point_row> compare_fixed_point(const sweep_options& opt, const
   using pendulum_full = tfem_generated::pendulum_k2_gauss_2::scheme;
   using pendulum_eliminated = tfem_generated::pendulum_natural_k2_gauss_2::scheme;
   using solar = tfem_generated::solar_system_k2_gauss_2::scheme;
+  using solar_full = tfem_generated::solar_system_k2_gauss_2_full::scheme;
   static_assert(solar::ndof == solar_system_q::ndof, "same solar system");
   const long pendulum_steps = opt.quick ? 500 : 2000;
   const long solar_steps = opt.quick ? 2000 : 20000;  // h = 10 days: 548 years
@@ -172,6 +175,7 @@ std::vector<fixed_point_row> compare_fixed_point(const sweep_options& opt, const
     rows.push_back(compare<pendulum_eliminated, pendulum_q>("pendulum_natural", h, pendulum_steps, opt));
   }
   rows.push_back(compare<solar, solar_system_q>("solar_system", 10.0, solar_steps, opt));
+  rows.push_back(compare<solar_full, solar_system_q>("solar_system", 10.0, solar_steps, opt));
 
   std::ofstream csv(dir + "/fixed_point.csv");
   csv << "problem,generated,iteration,h,steps,generated_ns_per_step,generated_sweeps_per_step,"
