@@ -53,7 +53,8 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
   list(APPEND wp_steppers wp_pendulum_k1_exact)
 
   # `--only fixed-point`: cG(2) gauss:2 on the pendulum (both forms) and the outer solar system.
-  # TODO(when tfem_add_stepper has ITERATION): ITERATION fixed-point here.
+  # ITERATION auto (the default): the headers hold every iteration's functions, and the
+  # benchmark selects the fixed point at run time.
   foreach(model pendulum_natural solar_system)
     tfem_add_stepper(wp_${model}_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K 2 QUADRATURE gauss:2)
     list(APPEND wp_steppers wp_${model}_k2_gauss_2)

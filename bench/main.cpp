@@ -23,12 +23,13 @@ using namespace bench;
 
 int usage() {
   std::fprintf(stderr,
-               "usage: tfem bench [--quick] [--out DIR] [--only work-precision|handwritten|fixed-point|scaling]\n"
+               "usage: tfem bench [--quick] [--out DIR] [--only work-precision|handwritten|fixed-point|scaling] [--form F]\n"
                "  --quick  fewer settings and one timing repetition (a few minutes at most);\n"
                "           for scaling: the smallest sizes only (a smoke test)\n"
                "  --out    output directory (default tfem-out/bench)\n"
                "  --only   one part: work-precision, handwritten, fixed-point (generated vs hand-written\n"
-               "           fixed-point Gauss), scaling (cost against system size; not part of the default run)\n");
+               "           fixed-point Gauss), scaling (cost against system size; not part of the default run)\n"
+               "  --form   scaling only: auto (default), full or eliminated, passed to tfem gen\n");
   return 2;
 }
 
@@ -53,13 +54,16 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
 
 int main(int argc, char** argv) {
   sweep_options opt;
-  std::string dir = "tfem-out/bench", only;
+  std::string dir = "tfem-out/bench", only, form = "auto";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") {
       opt.quick = true;
     } else if (a == "--out" && i + 1 < argc) {
       dir = argv[++i];
+    } else if (a == "--form" && i + 1 < argc) {
+      form = argv[++i];
+      if (form != "auto" && form != "full" && form != "eliminated") return usage();
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
       if (only != "work-precision" && only != "handwritten" && only != "fixed-point" && only != "scaling")
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
   int scaling_status = 0;
   if (only == "scaling") {
     if (opt.quick) opt.min_seconds = 0.05;
-    scaling_status = run_scaling(opt, dir);
+    scaling_status = run_scaling(opt, dir, form);
   }
 
   if (only.empty()) write_summary(records, refs, hand, dir + "/summary.md");

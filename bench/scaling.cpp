@@ -113,12 +113,12 @@ long steps_for(int n_state, bool quick) {
   return 1000;
 }
 
-model_row measure(const scaling_model& m, int k, const sweep_options& opt, const fs::path& root) {
+model_row measure(const scaling_model& m, int k, const std::string& form, const sweep_options& opt, const fs::path& root) {
   model_row row;
   row.model = m;
   row.k = k;
   row.steps = steps_for(m.n_state, opt.quick);
-  const std::string id = m.name + "_k" + std::to_string(k);
+  const std::string id = m.name + "_k" + std::to_string(k) + (form == "auto" ? "" : "_" + form);
   const fs::path dir = root / id;
   fs::create_directories(dir);
   const fs::path toml = dir / (m.name + ".toml"), header = dir / (id + ".hpp"), driver = dir / "driver";
@@ -129,9 +129,11 @@ model_row measure(const scaling_model& m, int k, const sweep_options& opt, const
   std::printf("  %-10s k = %d, n = %3d: generating", m.name.c_str(), k, m.n_state);
   std::fflush(stdout);
   const std::string quadrature = "gauss:" + std::to_string(k);
-  // TODO(when tfem gen has --iteration): the driver selects the iteration at run time.
+  // --iteration auto: the header holds what every iteration needs; the driver selects one
+  // at run time.
   const process_result gen = run_process(
-      {TFEM_BENCH_TFEM, "gen", toml.string(), "--k", std::to_string(k), "--quadrature", quadrature, "-o", header.string()},
+      {TFEM_BENCH_TFEM, "gen", toml.string(), "--k", std::to_string(k), "--quadrature", quadrature, "--form", form,
+       "--iteration", "auto", "-o", header.string()},
       true);
   row.gen_wall = gen.wall_seconds, row.gen_cpu = gen.cpu_seconds;
   if (gen.status != 0) {
@@ -142,7 +144,8 @@ model_row measure(const scaling_model& m, int k, const sweep_options& opt, const
   std::printf(" %.1f s, compiling", gen.wall_seconds);
   std::fflush(stdout);
   const std::string src = TFEM_BENCH_SOURCE_DIR;
-  const std::string ns = "tfem_generated::" + m.name + "_k" + std::to_string(k) + "_gauss_" + std::to_string(k);
+  const std::string ns = "tfem_generated::" + m.name + "_k" + std::to_string(k) + "_gauss_" + std::to_string(k) +
+                         (form == "auto" ? "" : "_" + form);
   // The runner cache's flags (generator/src/build_cache.cpp), plus bench/ for iterations.hpp.
   std::vector<std::string> compile = {cxx(), "-std=c++17", "-O2", "-DNDEBUG", "-I", src + "/runtime", "-I",
                                       TFEM_BENCH_EIGEN_INCLUDE, "-I", src + "/bench", "-I", dir.string(),
@@ -247,8 +250,9 @@ const char* colour(const std::string& iteration) {
   return "#4daf4a";
 }
 
-void write_plot(const std::vector<model_row>& rows, const std::string& dir) {
-  std::ofstream gp(dir + "/scaling.gp");
+void write_plot(const std::vector<model_row>& rows, const std::string& dir, const std::string& base,
+                const std::string& form) {
+  std::ofstream gp(dir + "/" + base + ".gp");
   // Data blocks: ns/step per (family, iteration), k = 2; build times per family.
   std::vector<std::string> curves, titles, styles;
   int block = 0;
@@ -282,8 +286,9 @@ void write_plot(const std::vector<model_row>& rows, const std::string& dir) {
     build_styles.push_back(std::string("lw 2 lc rgb '#a65628' pt ") + (family == "fpu" ? "7 dt 1" : "5 dt 2"));
   }
   gp << "set terminal pngcairo size 1400,600 font ',11'\n"
-     << "set output 'scaling.png'\n"
-     << "set multiplot layout 1,2 title 'tfem bench --only scaling: cG(2) gauss:2, FPU chain (h = 0.01) and N-body (h = 10 d)' noenhanced\n"
+     << "set output '" << base << ".png'\n"
+     << "set multiplot layout 1,2 title 'tfem bench --only scaling: cG(2) gauss:2, form " << form
+     << ", FPU chain (h = 0.01) and N-body (h = 10 d)' noenhanced\n"
      << "set logscale xy\nset grid\nset key bottom right noenhanced\n"
      << "set xlabel 'state size n = 2 x degrees of freedom'\n"
      << "set ylabel 'CPU time per step [ns]'\nset title 'cost per step'\n";
@@ -297,13 +302,14 @@ void write_plot(const std::vector<model_row>& rows, const std::string& dir) {
        << build_styles[i];
   gp << "\nunset multiplot\n";
   gp.close();
-  const std::string command = "cd '" + dir + "' && gnuplot scaling.gp 2>/dev/null";
+  const std::string command = "cd '" + dir + "' && gnuplot " + base + ".gp 2>/dev/null";
   if (std::system(command.c_str()) != 0)
-    std::fprintf(stderr, "tfem_bench: gnuplot failed on %s/scaling.gp (the script is there)\n", dir.c_str());
+    std::fprintf(stderr, "tfem_bench: gnuplot failed on %s/%s.gp (the script is there)\n", dir.c_str(), base.c_str());
 }
 
-void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt, const std::string& dir, bool print) {
-  std::ofstream csv(dir + "/scaling.csv");
+void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt, const std::string& dir,
+                   const std::string& base, const std::string& form, bool print) {
+  std::ofstream csv(dir + "/" + base + ".csv");
   csv << "family,model,size,n_state,k,form,n_unknowns,h,steps,gen_wall_s,gen_cpu_s,compile_wall_s,compile_cpu_s,"
          "gradient_ns,iteration,available,ok,ns_per_step,sweeps_per_step,iterations_per_step,evaluations_per_step,"
          "steps_fixed_point,steps_simplified_newton,steps_newton,fixed_point_over_sweeps_k_gradient,eigen_stack_limit_lifted\n";
@@ -328,14 +334,16 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
     }
   }
 
-  std::ofstream md(dir + "/scaling.md");
-  md << "# Cost against system size\n\n"
+  std::ofstream md(dir + "/" + base + ".md");
+  md << "# Cost against system size" << (form == "auto" ? "" : " (" + form + " form)") << "\n\n"
         "Command (from the repository root, after `cmake --build build --target tfem tfem_bench`):\n\n"
         "```sh\nbuild/generator/tfem bench --only scaling"
-     << (opt.quick ? " --quick" : "")
+     << (opt.quick ? " --quick" : "") << (form == "auto" ? "" : " --form " + form)
      << " --out docs/bench\n```\n\n"
         "For each model the benchmark writes the TOML file (bench/scaling_models.cpp), runs\n"
-        "`tfem gen --k K --quadrature gauss:K`, compiles bench/scaling_driver.cpp against the header\n"
+        "`tfem gen --k K --quadrature gauss:K --form "
+     << form
+     << " --iteration auto`, compiles bench/scaling_driver.cpp against the header\n"
         "with the runner cache's flags (`c++ -std=c++17 -O2 -DNDEBUG`, "
      << cxx()
      << "), and runs it: for each iteration\n"
@@ -453,30 +461,34 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
   else
     md << "- fixed point within 1.3 x (sweeps x k x one gradient evaluation): not measured (no fixed point in this "
           "runtime)\n";
-  md << "\n![cost per step and build time against n](scaling.png)\n";
+  md << "\n![cost per step and build time against n](" << base << ".png)\n";
 }
 
 }  // namespace
 
-int run_scaling(const sweep_options& opt, const std::string& dir) {
+int run_scaling(const sweep_options& opt, const std::string& dir, const std::string& form) {
   const fs::path root = fs::path(dir) / "scaling";
   fs::create_directories(root);
+  const std::string base = form == "auto" ? "scaling" : "scaling_" + form;
   std::vector<std::pair<scaling_model, int>> plan;
   const std::vector<int> fpu_sizes = opt.quick ? std::vector<int>{1, 2, 4} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
   const std::vector<int> nbody_sizes = opt.quick ? std::vector<int>{3, 6} : std::vector<int>{3, 6, 10, 20};
-  for (int m : fpu_sizes) plan.emplace_back(fpu_model(m), 2);
-  for (int n : nbody_sizes) plan.emplace_back(nbody_model(n), 2);
+  const int max_n = form == "full" ? 64 : 1 << 30;
+  for (int m : fpu_sizes)
+    if (fpu_model(m).n_state <= max_n) plan.emplace_back(fpu_model(m), 2);
+  for (int n : nbody_sizes)
+    if (nbody_model(n).n_state <= max_n) plan.emplace_back(nbody_model(n), 2);
   if (!opt.quick) plan.emplace_back(nbody_model(6), 3);  // the outer solar system at k = 3: the build-time target
-  std::printf("== scaling: %zu models, iterations%s\n", plan.size(),
+  std::printf("== scaling (form %s): %zu models, iterations%s\n", form.c_str(), plan.size(),
               runtime_has_iterations ? " fixed-point, simplified-newton, newton, auto"
                                      : ": newton only (this runtime has no iteration_kind)");
   std::vector<model_row> rows;
   for (const auto& [model, k] : plan) {
-    rows.push_back(measure(model, k, opt, root));
-    write_outputs(rows, opt, dir, false);  // partial results survive
+    rows.push_back(measure(model, k, form, opt, root));
+    write_outputs(rows, opt, dir, base, form, false);  // partial results survive
   }
-  write_outputs(rows, opt, dir, true);
-  write_plot(rows, dir);
+  write_outputs(rows, opt, dir, base, form, true);
+  write_plot(rows, dir, base, form);
   bool all = true;
   for (const auto& r : rows) all = all && r.built;
   return all ? 0 : 1;
