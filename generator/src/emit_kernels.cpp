@@ -341,8 +341,17 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
   std::vector<ex> exprs;
   std::vector<std::string> targets;
   auto add = [&](const ex& e, const std::string& t) { exprs.push_back(e); targets.push_back(t); };
+  // A diagonal M (the N-body problem, chains of point masses) is inverted entry by entry:
+  // the dense LLT of the general case costs several times the gradient itself (measured on
+  // the outer solar system, 18 x 18: 8.5x the per-sweep time of a hand-written fixed point).
+  bool diagonal = true;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) add(m_.M[i][j], "Mq(" + std::to_string(i) + ", " + std::to_string(j) + ")");
+    for (int j = 0; j < n; ++j)
+      if (i != j && !m_.M[i][j].is_zero()) diagonal = false;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (!diagonal) add(m_.M[i][j], "Mq(" + std::to_string(i) + ", " + std::to_string(j) + ")");
+      else if (i == j) add(m_.M[i][i], "Md[" + std::to_string(i) + "]");
   if (what == 0) add(m_.V, "const T V");
   if (what >= 1) {
     for (int i = 0; i < n; ++i) add(m_.dV[i], "g[" + std::to_string(i) + "]");
@@ -381,7 +390,7 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
   out_ << "    using mat = Eigen::Matrix<" << type << ", ndof, ndof>;\n    using vec = Eigen::Matrix<" << type
        << ", ndof, 1>;\n";
   out_ << names.declarations("    ", "z", type);
-  out_ << "    mat Mq;\n";
+  out_ << (diagonal ? "    vec Md;\n" : "    mat Mq;\n");
   if (what >= 1)
     for (int i = 0; i < n; ++i)
       if (st.dM_nonzero[i]) out_ << "    mat dM" << i << ";\n";
@@ -393,16 +402,19 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
   }
   out_ << temps;
   for (std::size_t e = 0; e < exprs.size(); ++e) out_ << "    " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
-  out_ << "    const Eigen::LLT<mat> llt(Mq);\n";
   out_ << "    const vec p = Eigen::Map<const vec>(z + ndof);\n";
+  // Positive definite: a diagonal M needs positive entries (the negated test also catches NaN).
+  const std::string not_pd = diagonal ? "!(Md.minCoeff() > 0)" : "llt.info() != Eigen::Success";
+  if (!diagonal) out_ << "    const Eigen::LLT<mat> llt(Mq);\n";
+  const std::string solve_p = diagonal ? "p.cwiseQuotient(Md)" : "llt.solve(p)";
   if (what == 0) {
-    out_ << "    if (llt.info() != Eigen::Success) return T(NAN);\n";
-    out_ << "    const vec v = llt.solve(p);\n";
+    out_ << "    if (" << not_pd << ") return T(NAN);\n";
+    out_ << "    const vec v = " << solve_p << ";\n";
     out_ << "    return 0.5 * p.dot(v) + V;\n  }\n\n";
     return;
   }
-  out_ << "    if (llt.info() != Eigen::Success) return 1;\n";
-  out_ << "    const vec v = llt.solve(p);\n";
+  out_ << "    if (" << not_pd << ") return 1;\n";
+  out_ << "    const vec v = " << solve_p << ";\n";
   out_ << "    for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];\n";
   for (int i = 0; i < n; ++i)
     if (st.dM_nonzero[i]) {
@@ -410,9 +422,13 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
       out_ << "    g[" << i << "] -= 0.5 * v.dot(dMv" << i << ");\n";
     }
   if (what == 2) {
-    out_ << "    const mat Minv = llt.solve(mat::Identity());\n";
+    if (diagonal)
+      out_ << "    const mat Minv = Md.cwiseInverse().asDiagonal();\n";
+    else
+      out_ << "    const mat Minv = llt.solve(mat::Identity());\n";
     for (int j = 0; j < n; ++j)
-      if (st.dM_nonzero[j]) out_ << "    const vec w" << j << " = llt.solve(dMv" << j << ");\n";
+      if (st.dM_nonzero[j])
+        out_ << "    const vec w" << j << " = " << (diagonal ? "dMv" + std::to_string(j) + ".cwiseQuotient(Md)" : "llt.solve(dMv" + std::to_string(j) + ")") << ";\n";
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         if (!st.qq_nonzero[i][j]) continue;
