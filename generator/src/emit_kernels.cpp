@@ -387,8 +387,10 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
                        "  // grad H and the Hessian entries of hessian_pattern; returns 1 if M(q) is not positive definite.\n"};
   out_ << doc[what] << "  " << sig[what] << "\n";
   const std::string type = "T";
-  out_ << "    using mat = Eigen::Matrix<" << type << ", ndof, ndof>;\n    using vec = Eigen::Matrix<" << type
-       << ", ndof, 1>;\n";
+  bool any_dM = false;
+  for (int i = 0; i < n; ++i) any_dM = any_dM || st.dM_nonzero[i];
+  if (!diagonal || what == 2 || (what == 1 && any_dM)) out_ << "    using mat = Eigen::Matrix<" << type << ", ndof, ndof>;\n";
+  out_ << "    using vec = Eigen::Matrix<" << type << ", ndof, 1>;\n";
   out_ << names.declarations("    ", "z", type);
   out_ << (diagonal ? "    vec Md;\n" : "    mat Mq;\n");
   if (what >= 1)
