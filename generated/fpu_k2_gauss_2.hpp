@@ -77,7 +77,6 @@ struct scheme {
   // the round-off guards of (26) and (47).
   template <class T = double>
   static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {
-    using mat = Eigen::Matrix<T, ndof, ndof>;
     using vec = Eigen::Matrix<T, ndof, 1>;
     const T q1 = z[0];
     const T q2 = z[1];
@@ -85,7 +84,7 @@ struct scheme {
     const T q4 = z[3];
     const T q5 = z[4];
     const T q6 = z[5];
-    mat Mq;
+    vec Md;
     const T t_0 = q1 - q2;
     const T t_1 = q3 - q4;
     const T t_2 = q5 - q6;
@@ -95,47 +94,16 @@ struct scheme {
     const T t_6 = t_5 * t_5;
     const T t_7 = q4 - q5;
     const T t_8 = t_7 * t_7;
-    Mq(0, 0) = 1.0;
-    Mq(0, 1) = 0.0;
-    Mq(0, 2) = 0.0;
-    Mq(0, 3) = 0.0;
-    Mq(0, 4) = 0.0;
-    Mq(0, 5) = 0.0;
-    Mq(1, 0) = 0.0;
-    Mq(1, 1) = 1.0;
-    Mq(1, 2) = 0.0;
-    Mq(1, 3) = 0.0;
-    Mq(1, 4) = 0.0;
-    Mq(1, 5) = 0.0;
-    Mq(2, 0) = 0.0;
-    Mq(2, 1) = 0.0;
-    Mq(2, 2) = 1.0;
-    Mq(2, 3) = 0.0;
-    Mq(2, 4) = 0.0;
-    Mq(2, 5) = 0.0;
-    Mq(3, 0) = 0.0;
-    Mq(3, 1) = 0.0;
-    Mq(3, 2) = 0.0;
-    Mq(3, 3) = 1.0;
-    Mq(3, 4) = 0.0;
-    Mq(3, 5) = 0.0;
-    Mq(4, 0) = 0.0;
-    Mq(4, 1) = 0.0;
-    Mq(4, 2) = 0.0;
-    Mq(4, 3) = 0.0;
-    Mq(4, 4) = 1.0;
-    Mq(4, 5) = 0.0;
-    Mq(5, 0) = 0.0;
-    Mq(5, 1) = 0.0;
-    Mq(5, 2) = 0.0;
-    Mq(5, 3) = 0.0;
-    Mq(5, 4) = 0.0;
-    Mq(5, 5) = 1.0;
+    Md[0] = 1.0;
+    Md[1] = 1.0;
+    Md[2] = 1.0;
+    Md[3] = 1.0;
+    Md[4] = 1.0;
+    Md[5] = 1.0;
     const T V = (1.0 / 4) * ((t_0 * t_0 + t_1 * t_1 + t_2 * t_2) * (P.omega * P.omega)) + t_3 * t_3 + t_4 * t_4 + t_6 * t_6 + t_8 * t_8;
-    const Eigen::LLT<mat> llt(Mq);
     const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return T(NAN);
-    const vec v = llt.solve(p);
+    if (!(Md.minCoeff() > 0)) return T(NAN);
+    const vec v = p.cwiseQuotient(Md);
     return 0.5 * p.dot(v) + V;
   }
 
@@ -143,7 +111,6 @@ struct scheme {
   // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).
   template <class T = double>
   static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {
-    using mat = Eigen::Matrix<T, ndof, ndof>;
     using vec = Eigen::Matrix<T, ndof, 1>;
     const T q1 = z[0];
     const T q2 = z[1];
@@ -151,7 +118,7 @@ struct scheme {
     const T q4 = z[3];
     const T q5 = z[4];
     const T q6 = z[5];
-    mat Mq;
+    vec Md;
     const T t_0 = P.omega * P.omega;
     const T t_1 = (1.0 / 2) * ((q1 - q2) * t_0);
     const T t_2 = q2 - q3;
@@ -160,52 +127,21 @@ struct scheme {
     const T t_5 = q4 - q5;
     const T t_6 = 4.0 * ((t_5 * t_5) * t_5);
     const T t_7 = (1.0 / 2) * ((q5 - q6) * t_0);
-    Mq(0, 0) = 1.0;
-    Mq(0, 1) = 0.0;
-    Mq(0, 2) = 0.0;
-    Mq(0, 3) = 0.0;
-    Mq(0, 4) = 0.0;
-    Mq(0, 5) = 0.0;
-    Mq(1, 0) = 0.0;
-    Mq(1, 1) = 1.0;
-    Mq(1, 2) = 0.0;
-    Mq(1, 3) = 0.0;
-    Mq(1, 4) = 0.0;
-    Mq(1, 5) = 0.0;
-    Mq(2, 0) = 0.0;
-    Mq(2, 1) = 0.0;
-    Mq(2, 2) = 1.0;
-    Mq(2, 3) = 0.0;
-    Mq(2, 4) = 0.0;
-    Mq(2, 5) = 0.0;
-    Mq(3, 0) = 0.0;
-    Mq(3, 1) = 0.0;
-    Mq(3, 2) = 0.0;
-    Mq(3, 3) = 1.0;
-    Mq(3, 4) = 0.0;
-    Mq(3, 5) = 0.0;
-    Mq(4, 0) = 0.0;
-    Mq(4, 1) = 0.0;
-    Mq(4, 2) = 0.0;
-    Mq(4, 3) = 0.0;
-    Mq(4, 4) = 1.0;
-    Mq(4, 5) = 0.0;
-    Mq(5, 0) = 0.0;
-    Mq(5, 1) = 0.0;
-    Mq(5, 2) = 0.0;
-    Mq(5, 3) = 0.0;
-    Mq(5, 4) = 0.0;
-    Mq(5, 5) = 1.0;
+    Md[0] = 1.0;
+    Md[1] = 1.0;
+    Md[2] = 1.0;
+    Md[3] = 1.0;
+    Md[4] = 1.0;
+    Md[5] = 1.0;
     g[0] = t_1 + 4.0 * ((q1 * q1) * q1);
     g[1] = -(t_1 - t_3);
     g[2] = t_4 - t_3;
     g[3] = -(t_4 - t_6);
     g[4] = t_7 - t_6;
     g[5] = -(t_7 - 4.0 * ((q6 * q6) * q6));
-    const Eigen::LLT<mat> llt(Mq);
     const vec p = Eigen::Map<const vec>(z + ndof);
-    if (llt.info() != Eigen::Success) return 1;
-    const vec v = llt.solve(p);
+    if (!(Md.minCoeff() > 0)) return 1;
+    const vec v = p.cwiseQuotient(Md);
     for (int i = 0; i < ndof; ++i) g[ndof + i] = v[i];
     return 0;
   }

@@ -5,6 +5,8 @@
 #   bash tools/test-sanitized.sh
 # The study, bench and stress programs are not built (TFEM_BUILD_TOOLS=OFF): they hold
 # no tests, and building Boost.Odeint and SUNDIALS drivers under ASan costs minutes.
+# TFEM_ITERATION_TEST_FEW_SCHEMES: tests/numerics/test_iterations.cpp runs one scheme of each
+# form instead of every shipped one (the plain suite runs them all).
 # TFEM_LU_TEST_FEW_SIZES: tests/runtime/test_fixed_size_lu.cpp checks fixed_size_lu at
 # a subset of its sizes here (every size is its own unrolled template instances, which
 # compile slowly under the sanitizers); the plain build (tools/test.sh) checks them all.
@@ -21,7 +23,7 @@ export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 start=$(date +%s)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" -DTFEM_BUILD_TOOLS=OFF -DTFEM_BUILD_EXAMPLES=ON \
-  -DTFEM_LU_TEST_FEW_SIZES=ON \
+  -DTFEM_LU_TEST_FEW_SIZES=ON -DTFEM_ITERATION_TEST_FEW_SCHEMES=ON \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
 cmake --build build-asan -j"$(nproc)"
 built=$(date +%s)

@@ -64,20 +64,18 @@ struct step_report {
 
 namespace detail {
 // For linearly converging iterations (fixed point, simplified Newton): whether the update
-// `inc`, after `previous` and `before` (the two updates before it), leaves only round-off.
-// Either it is at the floor, or it no longer decreases (only rounding is left to shuffle),
-// or the remaining error of the next iterate, theta / (1 - theta) inc (the estimate RADAU5
-// uses, Hairer & Wanner II, IV.8), is below the floor. theta is the larger of the last two
-// observed ratios: the iteration matrices h a (x) J have complex eigenvalues, so the
-// increments shrink unevenly and one ratio alone can promise too much (measured: the
-// pendulum cG(2) phase then ended 1.4e-11 off Newton's after 400 steps). With fewer than
-// three updates no rate is known, and only the floor counts.
+// `inc`, after `previous` and `before` (the two updates before it), leaves only round-off:
+// it is at the floor, or it no longer decreases (only rounding is left to shuffle; the rule
+// of GNI_IRK2). An earlier exit when the remaining error estimated from the contraction
+// factor, theta / (1 - theta) inc, is below the floor saved a sweep per step but was too
+// optimistic: the increments of h a (x) J shrink unevenly (complex eigenvalues), and on the
+// FPU chain (eliminated form, h omega = 0.5) the energy of `exact` then drifted to 1.6e-12
+// over 1e4 steps against 1.9e-13 without it (Newton: 8.6e-14). With fewer than three updates
+// only the floor counts.
 inline bool reached_roundoff(double inc, double previous, double before, double floor) {
   if (inc <= floor) return true;
   if (std::isinf(before)) return false;
-  if (!(inc < previous)) return true;
-  const double theta = std::fmax(inc / previous, previous / before);
-  return theta < 1.0 && theta * inc <= (1.0 - theta) * floor;
+  return !(inc < previous);
 }
 // The level of round-off in an update of the unknowns x: 4 eps |x|. Not eps |z_1|: the
 // rounding of the stage values z_1 + x reaches Phi only through h f', a factor h L smaller,

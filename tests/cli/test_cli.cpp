@@ -97,7 +97,11 @@ TEST(Cli, PortableAndNativeRunnersAreCachedSeparatelyAndNamedOnStderr) {
 // removes the residual's rounding is shown on the tracked state in test_refinement.cpp.
 TEST(Cli, RefinementIsOnByDefaultAndNoRefinementSwitchesItOff) {
   const std::string on = work + "/refine_on", off = work + "/refine_off";
-  const std::string cmd = tfem + " run models/pendulum.toml --k 1 --quadrature exact --h 0.01 --T 200 --quiet --out ";
+  // Newton, as measured above: without the refinement the fixed point's solution carries the
+  // rounding of the quotients of (26) one sweep further (measured 1.4e-13 with --iteration
+  // fixed-point), which is what the refinement is for.
+  const std::string cmd =
+      tfem + " run models/pendulum.toml --k 1 --quadrature exact --iteration newton --h 0.01 --T 200 --quiet --out ";
   const auto a = sh(cmd + on);
   ASSERT_EQ(a.code, 0) << a.out;
   const auto b = sh(cmd + off + " --no-refinement");

@@ -10,6 +10,10 @@ tfem_add_stepper(solar_system_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/sola
 add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp test_conservation.cpp
                              test_refinement.cpp test_iterations.cpp)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+option(TFEM_ITERATION_TEST_FEW_SCHEMES "Test the iterations on one scheme of each form only (faster to compile)" OFF)
+if(TFEM_ITERATION_TEST_FEW_SCHEMES)
+  set_property(SOURCE test_iterations.cpp APPEND PROPERTY COMPILE_DEFINITIONS TFEM_ITERATION_TEST_FEW_SCHEMES)
+endif()
 target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 fpu_k2_gauss_2_full solar_system_k2_gauss_2
                       GTest::gtest_main)
 target_compile_options(test_numerics PRIVATE -Wall -Wextra)

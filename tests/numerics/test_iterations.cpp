@@ -5,6 +5,8 @@
 // steps (each iteration stops at round-off, ~eps |z| per step; a few hundred steps of
 // rounding differences, amplified at most mildly over these short horizons, stay well below
 // 1e-12); energy |H_n - H_0| <= 1e-13 max(1, |H_0|) as in test_conservation.cpp.
+// TFEM_ITERATION_TEST_FEW_SCHEMES (the sanitized build, tools/test-sanitized.sh): one scheme of
+// each form only, since every instantiation of the four iterations costs compile time there.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,7 +34,9 @@
 #include "pendulum_k1_trapezoidal.hpp"
 #include "pendulum_k2_gauss_2.hpp"
 #include "pendulum_k3_gauss_3.hpp"
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
 #include "solar_system_k2_gauss_2.hpp"
+#endif
 
 namespace {
 
@@ -84,26 +88,38 @@ void expect_same_answer(const char* name, double h, std::size_t n, double tolera
 
 TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
   namespace g = tfem_generated;
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::pendulum_k1_gauss_1::scheme>("pendulum cG(1) gauss:1", 0.05, 400);
   expect_same_answer<g::pendulum_k1_midpoint::scheme>("pendulum cG(1) midpoint", 0.05, 400);
+#endif
   expect_same_answer<g::pendulum_k1_trapezoidal::scheme>("pendulum cG(1) trapezoidal", 0.05, 400);
   expect_same_answer<g::pendulum_k2_gauss_2::scheme>("pendulum cG(2) gauss:2", 0.05, 400);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::pendulum_k3_gauss_3::scheme>("pendulum cG(3) gauss:3", 0.05, 400);
+#endif
   expect_same_answer<g::pendulum_k1_exact::scheme>("pendulum cG(1) exact (26)", 0.05, 400);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::pendulum_k1_discrete_gradient::scheme>("pendulum cG(1) (47)", 0.05, 400);
   expect_same_answer<g::double_pendulum_k1_midpoint::scheme>("double pendulum midpoint", 0.01, 300);
   expect_same_answer<g::double_pendulum_k1_gauss_3::scheme>("double pendulum cG(1) gauss:3", 0.01, 300);
+#endif
   expect_same_answer<g::double_pendulum_k1_discrete_gradient::scheme>("double pendulum (47)", 0.01, 300);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::kepler_k2_gauss_2::scheme>("Kepler e = 0.6 cG(2) gauss:2", 0.01, 700);
   expect_same_answer<g::kepler_k1_discrete_gradient::scheme>("Kepler e = 0.6 (47)", 0.01, 700);
   expect_same_answer<g::henon_heiles_k1_exact::scheme>("Henon-Heiles cG(1) exact", 0.1, 300);
+#endif
   expect_same_answer<g::henon_heiles_k3_exact::scheme>("Henon-Heiles cG(3) exact", 0.1, 300);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::central_force_k1_gauss_2::scheme>("central force cG(1) gauss:2", 0.01, 500);
   expect_same_answer<g::central_force_k1_discrete_gradient::scheme>("central force (47)", 0.01, 500);
   expect_same_answer<g::fpu_k1_exact::scheme>("FPU cG(1) exact (eliminated)", 0.001, 500);
+#endif
   expect_same_answer<g::fpu_k2_gauss_2::scheme>("FPU cG(2) gauss:2 (eliminated)", 0.001, 500);
   expect_same_answer<g::fpu_k2_gauss_2_full::scheme>("FPU cG(2) gauss:2 (full)", 0.001, 500);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::solar_system_k2_gauss_2::scheme>("outer solar system cG(2) gauss:2", 10.0, 2000);
+#endif
 }
 
 template <class S>
@@ -121,11 +137,17 @@ void expect_energy_kept(const char* name, double h, std::size_t n) {
 TEST(Iterations, EnergyConservingSchemesKeepTheirBoundWithEveryIteration) {
   namespace g = tfem_generated;
   expect_energy_kept<g::pendulum_k1_exact::scheme>("pendulum exact (26)", 0.01, 10000);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_energy_kept<g::pendulum_k1_discrete_gradient::scheme>("pendulum (47)", 0.01, 10000);
+#endif
   expect_energy_kept<g::double_pendulum_k1_discrete_gradient::scheme>("double pendulum (47)", 0.001, 10000);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_energy_kept<g::kepler_k1_discrete_gradient::scheme>("Kepler e = 0.6 (47)", 0.01, 10000);
+#endif
   expect_energy_kept<g::henon_heiles_k3_exact::scheme>("Henon-Heiles cG(3) exact", 0.1, 10000);
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_energy_kept<g::fpu_k1_exact::scheme>("FPU cG(1) exact", 0.001, 10000);
+#endif
 }
 
 // The eigenstructure behind simplified Newton in the stage form: a = T diag(lambda) T^-1, with
