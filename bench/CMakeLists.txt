@@ -48,6 +48,19 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
       list(APPEND wp_steppers wp_${model}_k1_${rule_id})
     endforeach()
   endforeach()
+  # Kepler (e = 0.6) and the outer solar system: Gauss only. The solar system's k = 2 is the
+  # stepper of `--only fixed-point` below (each solar system header compiles in ~10 s).
+  foreach(k 1 2 3 4 5 6)
+    tfem_add_stepper(wp_kepler_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/kepler.toml K ${k} QUADRATURE gauss:${k})
+    list(APPEND wp_steppers wp_kepler_k${k}_gauss_${k})
+  endforeach()
+  # The solar system also in the full form for k >= 3: the eliminated form's momentum update
+  # loses ~1e-13 relative per step there (bench/tfem_solar_system.cpp).
+  foreach(k 3 4 5 6)
+    tfem_add_stepper(wp_solar_system_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K ${k} QUADRATURE gauss:${k})
+    tfem_add_stepper(wp_solar_system_k${k}_gauss_${k}_full MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K ${k} QUADRATURE gauss:${k} FORM full)
+    list(APPEND wp_steppers wp_solar_system_k${k}_gauss_${k} wp_solar_system_k${k}_gauss_${k}_full)
+  endforeach()
   # `exact` needs a separable H = T(p) + V(q): the pendulum only.
   tfem_add_stepper(wp_pendulum_k1_exact MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE exact)
   list(APPEND wp_steppers wp_pendulum_k1_exact)
@@ -66,7 +79,7 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
 
   add_executable(tfem_bench
     main.cpp sweeps.cpp timing.cpp reference.cpp
-    tfem_pendulum.cpp tfem_double_pendulum.cpp
+    tfem_pendulum.cpp tfem_double_pendulum.cpp tfem_kepler.cpp tfem_solar_system.cpp
     peers_odeint.cpp peers_cvode.cpp
     handwritten_compare.cpp fixed_point_compare.cpp
     scaling.cpp scaling_models.cpp
@@ -79,6 +92,15 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     TFEM_BENCH_TFEM="$<TARGET_FILE:tfem>"
     TFEM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TFEM_BENCH_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
+
+  # One run of the work-precision study per process, for callgrind or perf
+  # (docs/bench/profile_work_precision.md); -g for the split by source file.
+  add_executable(bench_wp_profile wp_profile.cpp)
+  target_compile_options(bench_wp_profile PRIVATE -g)
+  target_link_libraries(bench_wp_profile PRIVATE Boost::headers
+    wp_pendulum_k5_gauss_5 wp_pendulum_k6_gauss_6 wp_double_pendulum_k4_gauss_4 wp_double_pendulum_k5_gauss_5
+    wp_kepler_k4_gauss_4 wp_kepler_k5_gauss_5 wp_kepler_k6_gauss_6
+    wp_solar_system_k4_gauss_4_full wp_solar_system_k5_gauss_5_full wp_solar_system_k6_gauss_6_full)
 
   # One leg of the generated / hand-written comparison per run, for callgrind
   # (tools/profile-handwritten.sh).

@@ -2,6 +2,7 @@
 // For each test case: a quad-precision reference, then every method at every setting
 // (tfem's generated schemes, Boost.Odeint, CVODE), timed and compared; then the
 // hand-written baselines; then CSV, plots and summary.md in DIR.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,21 +25,26 @@ using namespace bench;
 int usage() {
   std::fprintf(stderr,
                "usage: tfem bench [--quick] [--out DIR] [--only work-precision|handwritten|fixed-point|scaling] [--form F]\n"
+               "                  [--problem NAME]...\n"
                "  --quick  fewer settings and one timing repetition (a few minutes at most);\n"
                "           for scaling: the smallest sizes only (a smoke test)\n"
                "  --out    output directory (default tfem-out/bench)\n"
                "  --only   one part: work-precision, handwritten, fixed-point (generated vs hand-written\n"
                "           fixed-point Gauss), scaling (cost against system size; not part of the default run)\n"
-               "  --form   scaling only: auto (default), full or eliminated, passed to tfem gen\n");
+               "  --form   scaling only: auto (default), full or eliminated, passed to tfem gen\n"
+               "  --problem  work-precision only on this test case (repeatable): pendulum_T8,\n"
+               "           double_pendulum_T1.5, double_pendulum_T15, kepler_e0.6_T20pi, solar_system_T1e5\n");
   return 2;
 }
 
 std::vector<task> tasks_for(const test_case& c, const sweep_options& opt) {
   std::vector<task> tasks;
-  if (c.kind == problem_kind::pendulum)
-    add_tfem_pendulum_tasks(c, opt, tasks);
-  else
-    add_tfem_double_pendulum_tasks(c, opt, tasks);
+  switch (c.kind) {
+    case problem_kind::pendulum: add_tfem_pendulum_tasks(c, opt, tasks); break;
+    case problem_kind::double_pendulum: add_tfem_double_pendulum_tasks(c, opt, tasks); break;
+    case problem_kind::kepler: add_tfem_kepler_tasks(c, opt, tasks); break;
+    case problem_kind::solar_system: add_tfem_solar_system_tasks(c, opt, tasks); break;
+  }
   add_odeint_tasks(c, opt, tasks);
   add_cvode_tasks(c, opt, tasks);
   return tasks;
@@ -55,6 +61,7 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
 int main(int argc, char** argv) {
   sweep_options opt;
   std::string dir = "tfem-out/bench", only, form = "auto";
+  std::vector<std::string> problems;  // empty: all test cases
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") {
@@ -64,6 +71,8 @@ int main(int argc, char** argv) {
     } else if (a == "--form" && i + 1 < argc) {
       form = argv[++i];
       if (form != "auto" && form != "full" && form != "eliminated") return usage();
+    } else if (a == "--problem" && i + 1 < argc) {
+      problems.push_back(argv[++i]);
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
       if (only != "work-precision" && only != "handwritten" && only != "fixed-point" && only != "scaling")
@@ -80,10 +89,22 @@ int main(int argc, char** argv) {
   std::vector<record> records;
   std::vector<reference_note> refs;
   if (only.empty() || only == "work-precision") {
+    // Kepler: 10 periods (2 pi each) of the e = 0.6 orbit. Solar system: 1e5 days (274
+    // years, 23 Jupiter orbits, 1.1 of Pluto's), reference at tol 1e-23 (checked against
+    // 1e-20): about a minute in quad precision, refinement gap ~1e-17 AU; 1e-27 would take
+    // several minutes for nothing the plots could show.
     const std::vector<test_case> cases = {{"pendulum_T8", problem_kind::pendulum, 8.0},
                                           {"double_pendulum_T1.5", problem_kind::double_pendulum, 1.5},
-                                          {"double_pendulum_T15", problem_kind::double_pendulum, 15.0}};
+                                          {"double_pendulum_T15", problem_kind::double_pendulum, 15.0},
+                                          {"kepler_e0.6_T20pi", problem_kind::kepler, 20 * M_PI},
+                                          {"solar_system_T1e5", problem_kind::solar_system, 1e5, 1e-23}};
+    for (const auto& name : problems) {
+      bool known = false;
+      for (const auto& c : cases) known = known || c.name == name;
+      if (!known) return usage();
+    }
     for (const auto& c : cases) {
+      if (!problems.empty() && std::find(problems.begin(), problems.end(), c.name) == problems.end()) continue;
       const reference_solution ref = compute_reference(c);
       std::printf("== %s: reference (rkf78, quad precision, tol %.0e): %ld steps, %.2f s; refinement gap %.1e\n",
                   c.name.c_str(), ref.tolerance, ref.steps, ref.cpu_seconds, ref.refinement_gap);
@@ -100,10 +121,14 @@ int main(int argc, char** argv) {
         r.energy_error = o.energy_error;
         r.steps = o.steps;
         r.newton_iterations = o.newton_iterations;
+        r.fixed_point_sweeps = o.fixed_point_sweeps;
+        r.steps_fixed_point = o.steps_fixed_point;
+        r.steps_simplified_newton = o.steps_simplified_newton;
+        r.steps_newton = o.steps_newton;
         r.cpu_seconds = cpu_seconds_per_run([&] { t.run(false); }, opt.repetitions, opt.min_seconds);
-        std::printf("   %-28s %-12s error %9.2e  energy %9.2e  cpu %9.3e s  steps %8ld  newton %9ld\n",
+        std::printf("   %-28s %-12s error %9.2e  energy %9.2e  cpu %9.3e s  steps %8ld  newton %9ld  sweeps %9ld\n",
                     t.method.c_str(), t.setting.c_str(), r.error, r.energy_error, r.cpu_seconds, r.steps,
-                    r.newton_iterations);
+                    r.newton_iterations, r.fixed_point_sweeps);
         std::fflush(stdout);
         records.push_back(r);
       }
@@ -127,7 +152,7 @@ int main(int argc, char** argv) {
     scaling_status = run_scaling(opt, dir, form);
   }
 
-  if (only.empty()) write_summary(records, refs, hand, dir + "/summary.md");
+  if (only.empty() || only == "work-precision") write_summary(records, refs, hand, dir + "/summary.md");
   std::printf("\ntfem_bench: %.0f s CPU; results in %s\n", cpu_now() - start, dir.c_str());
   return scaling_status;
 }

@@ -106,10 +106,12 @@ void add_for(const Problem& p, const test_case& c, const sweep_options& opt, std
 }  // namespace
 
 void add_cvode_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out) {
-  if (c.kind == problem_kind::pendulum)
-    add_for(pendulum{}, c, opt, out);
-  else
-    add_for(double_pendulum{}, c, opt, out);
+  switch (c.kind) {
+    case problem_kind::pendulum: add_for(pendulum{}, c, opt, out); break;
+    case problem_kind::double_pendulum: add_for(double_pendulum{}, c, opt, out); break;
+    case problem_kind::kepler: add_for(kepler{}, c, opt, out); break;
+    case problem_kind::solar_system: add_for(solar_system{}, c, opt, out); break;
+  }
 }
 
 }  // namespace bench

@@ -76,53 +76,71 @@ void add_controlled(const char* method, const Problem& p, const test_case& c, co
   }
 }
 
-// The pendulum is separable, H = T(p) + V(q): the symplectic 4th-order RKN of McLachlan
-// takes the pair (dq/dt(p), dp/dt(q)) and a (q, p) pair of states.
-void add_symplectic(const pendulum& p, const test_case& c, const std::vector<long>& counts, std::vector<task>& out) {
-  using coordinate = std::array<double, 1>;
-  for (const long n : counts) {
-    const double h = c.T / double(n);
-    out.push_back({"odeint symplectic sb3a", format("h", h), false, [p, h, n](bool monitor) {
+// A separable H = T(p) + V(q) (pendulum, Kepler, solar system): the symplectic 4th-order
+// RKN of McLachlan takes the pair (dq/dt(p), dp/dt(q)) and a (q, p) pair of states.
+template <class Problem>
+void add_symplectic(const Problem& p, const test_case& c, const std::vector<long>& counts, std::vector<task>& out) {
+  constexpr int n = Problem::ndof;
+  using coordinate = std::array<double, n>;
+  for (const long steps : counts) {
+    const double h = c.T / double(steps);
+    out.push_back({"odeint symplectic sb3a", format("h", h), false, [p, h, steps](bool monitor) {
                      run_outcome o;
                      const auto z0 = p.initial_state();
-                     coordinate q{z0[0]}, mom{z0[1]};
+                     coordinate q, mom;
+                     for (int a = 0; a < n; ++a) q[a] = z0[a], mom[a] = z0[n + a];
                      const double H0 = p.energy(z0.data());
-                     auto dq = [&](const coordinate& pp, coordinate& dqdt) { dqdt[0] = p.inverse_inertia() * pp[0]; };
-                     auto dp = [&](const coordinate& qq, coordinate& dpdt) { dpdt[0] = p.force(qq[0]); };
+                     auto dq = [&](const coordinate& pp, coordinate& dqdt) { p.dq_dt(pp.data(), dqdt.data()); };
+                     auto dp = [&](const coordinate& qq, coordinate& dpdt) { p.dp_dt(qq.data(), dpdt.data()); };
                      auto observe = [&](const std::pair<const coordinate&, const coordinate&>& x, double) {
                        if (!monitor) return;
-                       const double z[2] = {x.first[0], x.second[0]};
+                       double z[2 * n];
+                       for (int a = 0; a < n; ++a) z[a] = x.first[a], z[n + a] = x.second[a];
                        o.energy_error = std::fmax(o.energy_error, std::fabs(p.energy(z) - H0));
                      };
                      odeint::symplectic_rkn_sb3a_mclachlan<coordinate> stepper;
                      odeint::integrate_n_steps(stepper, std::make_pair(std::ref(dq), std::ref(dp)),
-                                               std::make_pair(std::ref(q), std::ref(mom)), 0.0, h, std::size_t(n),
+                                               std::make_pair(std::ref(q), std::ref(mom)), 0.0, h, std::size_t(steps),
                                                observe);
-                     o.steps = n;
-                     o.z_end = {q[0], mom[0]};
+                     o.steps = steps;
+                     o.z_end.assign(q.begin(), q.end());
+                     o.z_end.insert(o.z_end.end(), mom.begin(), mom.end());
+                     for (double v : o.z_end)
+                       if (!std::isfinite(v)) o.ok = false, o.failure = "non-finite state";
                      return o;
                    }});
   }
 }
 
+// Fixed step counts over [0, T] for rk4 and the symplectic RKN: from visibly inaccurate to
+// round-off. Per unit time on the pendulums and Kepler (period 2 pi); the solar system runs
+// in days, h = 200 days down to 0.4 days.
+std::vector<long> fixed_step_counts(const test_case& c, const sweep_options& opt) {
+  const double ratio = opt.quick ? 4.0 : 2.0;
+  if (c.kind == problem_kind::solar_system) return step_counts(std::lround(c.T / 200), std::lround(c.T / 0.39), ratio);
+  const double per_unit_max = opt.quick ? 2560 : 5120;
+  return step_counts(std::lround(10 * c.T), std::lround(per_unit_max * c.T), ratio);
+}
+
 template <class Problem>
 void add_all(const Problem& p, const test_case& c, const sweep_options& opt, std::vector<task>& out) {
-  const double per_unit_max = opt.quick ? 2560 : 5120;
-  const auto counts = step_counts(std::lround(10 * c.T), std::lround(per_unit_max * c.T), opt.quick ? 4.0 : 2.0);
+  const auto counts = fixed_step_counts(c, opt);
   add_fixed_rk4(p, c, counts, out);
   const auto tols = tolerances(4, 14, opt.quick ? 2 : 1);
   add_controlled<odeint::runge_kutta_dopri5<state_of<Problem>>>("odeint dopri5", p, c, tols, out);
   add_controlled<odeint::runge_kutta_fehlberg78<state_of<Problem>>>("odeint rkf78", p, c, tols, out);
-  if constexpr (std::is_same_v<Problem, pendulum>) add_symplectic(p, c, counts, out);
+  if constexpr (Problem::separable) add_symplectic(p, c, counts, out);
 }
 
 }  // namespace
 
 void add_odeint_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out) {
-  if (c.kind == problem_kind::pendulum)
-    add_all(pendulum{}, c, opt, out);
-  else
-    add_all(double_pendulum{}, c, opt, out);
+  switch (c.kind) {
+    case problem_kind::pendulum: add_all(pendulum{}, c, opt, out); break;
+    case problem_kind::double_pendulum: add_all(double_pendulum{}, c, opt, out); break;
+    case problem_kind::kepler: add_all(kepler{}, c, opt, out); break;
+    case problem_kind::solar_system: add_all(solar_system{}, c, opt, out); break;
+  }
 }
 
 }  // namespace bench

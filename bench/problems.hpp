@@ -1,5 +1,6 @@
-// The two test problems of the work-precision study, written by hand from the model files
-// (models/pendulum.toml, models/double_pendulum.toml), independently of the generator:
+// The test problems of the work-precision study, written by hand from the model files
+// (models/pendulum.toml, double_pendulum.toml, kepler.toml, solar_system.toml),
+// independently of the generator:
 // the peers, the reference solution and the hand-written baselines all integrate these.
 // Templated on the scalar so the reference can run in quadruple precision; parameters
 // and initial values are the doubles the generated steppers use, converted exactly, so
@@ -24,9 +25,11 @@ struct pendulum {
     dz[0] = z[1] / (S(m) * S(l) * S(l));
     dz[1] = -S(m) * S(g) * S(l) * sin(z[0]);
   }
-  // Separable parts for the symplectic RKN peer: dq/dt = p / (m l^2), dp/dt = -V'(q).
-  double inverse_inertia() const { return 1.0 / (m * l * l); }
-  double force(double q) const { return -m * g * l * std::sin(q); }
+  // Separable, H = T(p) + V(q): the symplectic RKN peer takes dq/dt(p) and dp/dt(q).
+  static constexpr bool separable = true;
+  static constexpr int ndof = 1;
+  void dq_dt(const double* p, double* dq) const { dq[0] = p[0] / (m * l * l); }
+  void dp_dt(const double* q, double* dp) const { dp[0] = -m * g * l * std::sin(q[0]); }
 
   double energy(const double* z) const { return z[1] * z[1] / (2 * m * l * l) - m * g * l * std::cos(z[0]); }
 
@@ -46,6 +49,7 @@ struct pendulum {
 // (w = -1/2 v' dM/dq1 v; dM/dq2 = -dM/dq1).
 struct double_pendulum {
   static constexpr int n_state = 4;
+  static constexpr bool separable = false;  // T depends on q through M(q)
   static constexpr const char* name = "double_pendulum";
   double M = 1.0, l = 1.0, g = 9.81;
 
@@ -103,6 +107,150 @@ struct double_pendulum {
   void jacobian(const double* z, double* J) const {
     double f[4];
     rhs_jacobian(z, f, J);
+  }
+};
+
+// models/kepler.toml: H = (p1^2 + p2^2) / 2 - mu / |q|, mu = 1, started at the pericentre
+// of the orbit of eccentricity e = 0.6 and semi-major axis 1 (GNI I.2.3): q = (1 - e, 0),
+// p = (0, sqrt(mu (1 + e) / (1 - e))) = (0, 2), period 2 pi. The initial momentum is the
+// model's expression evaluated in the same order, so the double is the generated one.
+struct kepler {
+  static constexpr int n_state = 4;
+  static constexpr int ndof = 2;
+  static constexpr bool separable = true;
+  static constexpr const char* name = "kepler";
+  double mu = 1.0, e = 0.6;
+
+  std::array<double, n_state> initial_state() const {
+    const double q1 = 1.0 - e;
+    return {q1, 0.0, 0.0, std::sqrt(mu * (1.0 + e) / q1)};
+  }
+
+  template <class S>
+  void rhs(const S* z, S* dz) const {
+    using std::sqrt;
+    const S r2 = z[0] * z[0] + z[1] * z[1];
+    const S w = S(mu) / (r2 * sqrt(r2));  // mu / r^3
+    dz[0] = z[2];
+    dz[1] = z[3];
+    dz[2] = -w * z[0];
+    dz[3] = -w * z[1];
+  }
+  void dq_dt(const double* p, double* dq) const { dq[0] = p[0], dq[1] = p[1]; }
+  void dp_dt(const double* q, double* dp) const {
+    const double r2 = q[0] * q[0] + q[1] * q[1], w = mu / (r2 * std::sqrt(r2));
+    dp[0] = -w * q[0], dp[1] = -w * q[1];
+  }
+
+  double energy(const double* z) const {
+    return 0.5 * (z[2] * z[2] + z[3] * z[3]) - mu / std::sqrt(z[0] * z[0] + z[1] * z[1]);
+  }
+
+  // Column-major 4 x 4: d(dq)/dp = I, d(dp)/dq = -mu (I / r^3 - 3 q q' / r^5).
+  void jacobian(const double* z, double* J) const {
+    const double r2 = z[0] * z[0] + z[1] * z[1], r3 = r2 * std::sqrt(r2);
+    const double a = mu / r3, b = 3 * mu / (r3 * r2);
+    for (int i = 0; i < 16; ++i) J[i] = 0.0;
+    auto at = [J](int row, int col) -> double& { return J[col * 4 + row]; };
+    at(0, 2) = 1.0;
+    at(1, 3) = 1.0;
+    at(2, 0) = -a + b * z[0] * z[0];
+    at(2, 1) = b * z[0] * z[1];
+    at(3, 0) = b * z[0] * z[1];
+    at(3, 1) = -a + b * z[1] * z[1];
+  }
+};
+
+// models/solar_system.toml (GNI I.2.4, Table 2.1): the Sun (with the inner planets),
+// Jupiter, Saturn, Uranus, Neptune and Pluto in 3D, z = (q, p) with q = (x0, y0, z0, x1, ...)
+// in AU, p_i = m_i v_i, time in days:
+//   H = sum_i |p_i|^2 / (2 m_i) - G sum_{i<j} m_i m_j / |q_i - q_j|.
+// The initial momenta are m_i times the table's velocities, rounded once, as the generated
+// stepper computes them from the model's "m1*0.00565429".
+struct solar_system {
+  static constexpr int bodies = 6;
+  static constexpr int ndof = 3 * bodies;
+  static constexpr int n_state = 2 * ndof;
+  static constexpr bool separable = true;
+  static constexpr const char* name = "solar_system";
+  double G = 2.95912208286e-4;
+  double m[bodies] = {1.00000597682, 0.000954786104043, 0.000285583733151, 0.0000437273164546,
+                      0.0000517759138449, 7.692307692307692e-9};
+
+  std::array<double, n_state> initial_state() const {
+    static const double q0[ndof] = {0, 0, 0, -3.5023653, -3.8169847, -1.5507963, 9.0755314, -3.0458353, -1.6483708,
+                                    8.310142, -16.2901086, -7.2521278, 11.4707666, -25.7294829, -10.8169456,
+                                    -15.5387357, -25.2225594, -3.1902382};
+    static const double v0[ndof] = {0, 0, 0, 0.00565429, -0.0041249, -0.00190589, 0.00168318, 0.00483525, 0.00192462,
+                                    0.00354178, 0.00137102, 0.00055029, 0.0028893, 0.00114527, 0.00039677,
+                                    0.00276725, -0.00170702, -0.00136504};
+    std::array<double, n_state> z{};
+    for (int a = 0; a < ndof; ++a) z[a] = q0[a], z[ndof + a] = m[a / 3] * v0[a];
+    return z;
+  }
+
+  template <class S>
+  void rhs(const S* z, S* dz) const {
+    const S* q = z;
+    const S* p = z + ndof;
+    for (int a = 0; a < ndof; ++a) dz[a] = p[a] / S(m[a / 3]);
+    pair_forces(q, dz + ndof);
+  }
+  void dq_dt(const double* p, double* dq) const {
+    for (int a = 0; a < ndof; ++a) dq[a] = p[a] / m[a / 3];
+  }
+  void dp_dt(const double* q, double* dp) const { pair_forces(q, dp); }
+
+  double energy(const double* z) const {
+    double T = 0.0, V = 0.0;
+    for (int a = 0; a < ndof; ++a) T += z[ndof + a] * z[ndof + a] / (2 * m[a / 3]);
+    for (int i = 0; i < bodies; ++i)
+      for (int j = i + 1; j < bodies; ++j) {
+        const double dx = z[3 * j] - z[3 * i], dy = z[3 * j + 1] - z[3 * i + 1], dz = z[3 * j + 2] - z[3 * i + 2];
+        V -= G * m[i] * m[j] / std::sqrt(dx * dx + dy * dy + dz * dz);
+      }
+    return T + V;
+  }
+
+  // Column-major 36 x 36. d(dq_a)/dp_a = 1 / m_a; per pair with d = q_j - q_i, r = |d|, the
+  // force on i is F_i = c d / r^3 (c = G m_i m_j), F_j = -F_i, and
+  // dF_i/dq_j = K = c (I / r^3 - 3 d d' / r^5), dF_i/dq_i = -K, dF_j/dq_i = K, dF_j/dq_j = -K.
+  void jacobian(const double* z, double* J) const {
+    constexpr int n = n_state;
+    for (int i = 0; i < n * n; ++i) J[i] = 0.0;
+    auto at = [J](int row, int col) -> double& { return J[col * n + row]; };
+    for (int a = 0; a < ndof; ++a) at(a, ndof + a) = 1.0 / m[a / 3];
+    for (int i = 0; i < bodies; ++i)
+      for (int j = i + 1; j < bodies; ++j) {
+        double d[3];
+        for (int x = 0; x < 3; ++x) d[x] = z[3 * j + x] - z[3 * i + x];
+        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r3 = r2 * std::sqrt(r2);
+        const double c = G * m[i] * m[j];
+        for (int x = 0; x < 3; ++x)
+          for (int y = 0; y < 3; ++y) {
+            const double K = c * ((x == y ? 1.0 / r3 : 0.0) - 3 * d[x] * d[y] / (r3 * r2));
+            at(ndof + 3 * i + x, 3 * j + y) += K;
+            at(ndof + 3 * i + x, 3 * i + y) -= K;
+            at(ndof + 3 * j + x, 3 * i + y) += K;
+            at(ndof + 3 * j + x, 3 * j + y) -= K;
+          }
+      }
+  }
+
+ private:
+  // dp/dt = -dV/dq, each pair once.
+  template <class S>
+  void pair_forces(const S* q, S* f) const {
+    using std::sqrt;
+    for (int a = 0; a < ndof; ++a) f[a] = S(0);
+    for (int i = 0; i < bodies; ++i)
+      for (int j = i + 1; j < bodies; ++j) {
+        const S dx = q[3 * j] - q[3 * i], dy = q[3 * j + 1] - q[3 * i + 1], dz = q[3 * j + 2] - q[3 * i + 2];
+        const S r2 = dx * dx + dy * dy + dz * dz;
+        const S w = S(G) * S(m[i]) * S(m[j]) / (r2 * sqrt(r2));
+        f[3 * i] += w * dx, f[3 * i + 1] += w * dy, f[3 * i + 2] += w * dz;
+        f[3 * j] -= w * dx, f[3 * j + 1] -= w * dy, f[3 * j + 2] -= w * dz;
+      }
   }
 };
 

@@ -2,8 +2,9 @@
 // boost::multiprecision::cpp_bin_float_quad (113-bit mantissa, eps ~ 1e-34). Double
 // precision cannot serve: the double pendulum over T = 15 is chaotic and amplifies
 // every rounding error, and the best double runs reach ~1e-13. Two runs with
-// tolerances 1e-24 and 1e-27 must agree far below the smallest error plotted; the gap
-// is printed and kept, so a bad reference shows up instead of bending the curves.
+// tolerances 1000 tol and tol (test_case::reference_tolerance, 1e-27 unless the case says
+// otherwise) must agree far below the smallest error plotted; the gap is printed and kept,
+// so a bad reference shows up instead of bending the curves.
 #include "reference.hpp"
 
 #include <array>
@@ -43,14 +44,14 @@ std::vector<quad> integrate_quad(const Problem& problem, double T, double tol, l
 }
 
 template <class Problem>
-reference_solution reference_for(const Problem& problem, double T) {
+reference_solution reference_for(const Problem& problem, double T, double tol) {
   reference_solution ref;
   const double start = cpu_now();
   long coarse_steps = 0;
-  const auto coarse = integrate_quad(problem, T, 1e-24, coarse_steps);
-  const auto fine = integrate_quad(problem, T, 1e-27, ref.steps);
+  const auto coarse = integrate_quad(problem, T, 1000 * tol, coarse_steps);
+  const auto fine = integrate_quad(problem, T, tol, ref.steps);
   ref.cpu_seconds = cpu_now() - start;
-  ref.tolerance = 1e-27;
+  ref.tolerance = tol;
   for (std::size_t i = 0; i < fine.size(); ++i) {
     ref.z_end.push_back(static_cast<double>(fine[i]));
     ref.refinement_gap = std::fmax(ref.refinement_gap, static_cast<double>(abs(fine[i] - coarse[i])));
@@ -61,8 +62,14 @@ reference_solution reference_for(const Problem& problem, double T) {
 }  // namespace
 
 reference_solution compute_reference(const test_case& c) {
-  if (c.kind == problem_kind::pendulum) return reference_for(pendulum{}, c.T);
-  return reference_for(double_pendulum{}, c.T);
+  const double tol = c.reference_tolerance;
+  switch (c.kind) {
+    case problem_kind::pendulum: return reference_for(pendulum{}, c.T, tol);
+    case problem_kind::double_pendulum: return reference_for(double_pendulum{}, c.T, tol);
+    case problem_kind::kepler: return reference_for(kepler{}, c.T, tol);
+    case problem_kind::solar_system: return reference_for(solar_system{}, c.T, tol);
+  }
+  return {};
 }
 
 }  // namespace bench

@@ -7,12 +7,16 @@
 
 namespace bench {
 
-enum class problem_kind { pendulum, double_pendulum };
+enum class problem_kind { pendulum, double_pendulum, kepler, solar_system };
 
 struct test_case {
   std::string name;  // e.g. "double_pendulum_T15", the `problem` column and the PNG name
   problem_kind kind;
   double T;
+  // Tolerance of the quad-precision reference run kept (reference.cpp checks it against a
+  // run at 1000x that): 1e-27 is cheap on the small problems; the solar system over 1e5
+  // days needs a looser one to stay within minutes.
+  double reference_tolerance = 1e-27;
 };
 
 // What one integration produced; energy_error is only filled when asked for (it costs an
@@ -24,6 +28,10 @@ struct run_outcome {
   double energy_error = 0.0;  // max_n |H_n - H_0| over the steps taken
   long steps = 0;
   long newton_iterations = 0;  // Newton iterations of implicit methods, 0 for explicit ones
+  // tfem only: fixed-point sweeps, and the steps each iteration solved (the default
+  // iteration `auto` picks per step: fixed point, simplified Newton or Newton).
+  long fixed_point_sweeps = 0;
+  long steps_fixed_point = 0, steps_simplified_newton = 0, steps_newton = 0;
 };
 
 // One point of a method's work-precision curve, not yet run: `run(monitor_energy)`.
@@ -39,6 +47,7 @@ struct record {
   bool is_tfem = false;
   double error = 0.0, energy_error = 0.0, cpu_seconds = 0.0;
   long steps = 0, newton_iterations = 0;
+  long fixed_point_sweeps = 0, steps_fixed_point = 0, steps_simplified_newton = 0, steps_newton = 0;
 };
 
 struct sweep_options {

@@ -4,27 +4,50 @@
 #pragma once
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
 
+#include "iterations.hpp"
 #include "study.hpp"
 
 namespace bench {
 
-// "tfem cG(3) gauss:3" from the scheme's own constants.
+// "tfem cG(3) gauss:3" from the scheme's own constants, and a variant (e.g. "full form")
+// where one model is benchmarked in two forms.
 template <class Scheme>
-std::string tfem_method_name() {
-  return "tfem cG(" + std::to_string(Scheme::k) + ") " + Scheme::quadrature_name;
+std::string tfem_method_name(const std::string& variant = "") {
+  return "tfem cG(" + std::to_string(Scheme::k) + ") " + Scheme::quadrature_name + (variant.empty() ? "" : " " + variant);
+}
+
+// The generated stepper starts from the model's [initial], the peers and the reference from
+// the hand-written problem's initial_state(): they must be the same doubles, or every error
+// would include their difference.
+template <class Scheme, class Problem>
+void require_same_initial_state(const Problem& problem) {
+  static_assert(2 * Scheme::ndof == Problem::n_state, "scheme and problem differ in size");
+  typename tfem::cg_stepper<Scheme>::state_type z;
+  Scheme::initial_state(typename Scheme::parameters{}, z.data());
+  const auto z0 = problem.initial_state();
+  for (int i = 0; i < Problem::n_state; ++i)
+    if (z[i] != z0[i]) {
+      char text[256];
+      std::snprintf(text, sizeof text, "%s: initial state entry %d is %.17g in the generated stepper, %.17g in problems.hpp",
+                    tfem_method_name<Scheme>().c_str(), i, double(z[i]), z0[i]);
+      throw std::runtime_error(text);
+    }
 }
 
 template <class Scheme, class Problem>
-void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& counts, std::vector<task>& out) {
+void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& counts, std::vector<task>& out,
+                    const std::string& variant = "") {
+  require_same_initial_state<Scheme>(problem);
   for (const long n : counts) {
     const double h = T / double(n);
     char setting[32];
     std::snprintf(setting, sizeof setting, "h=%.4g", h);
     task t;
-    t.method = tfem_method_name<Scheme>();
+    t.method = tfem_method_name<Scheme>(variant);
     t.setting = setting;
     t.is_tfem = true;
     t.run = [problem, T, h](bool monitor) {
@@ -42,6 +65,12 @@ void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& c
       o.z_end.assign(z.data(), z.data() + z.size());
       o.steps = long(r.steps);
       o.newton_iterations = long(r.newton_iterations);
+      o.fixed_point_sweeps = long(result_sweeps(r));
+      double by_kind[4];
+      result_steps_by_kind(r, by_kind);
+      o.steps_fixed_point = long(by_kind[int(iteration::fixed_point)]);
+      o.steps_simplified_newton = long(by_kind[int(iteration::simplified_newton)]);
+      o.steps_newton = long(by_kind[int(iteration::newton)]);
       return o;
     };
     out.push_back(std::move(t));
@@ -51,5 +80,7 @@ void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& c
 // The tfem tasks of each problem, one translation unit each (they are the slow ones to compile).
 void add_tfem_pendulum_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
 void add_tfem_double_pendulum_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
+void add_tfem_kepler_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
+void add_tfem_solar_system_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
 
 }  // namespace bench

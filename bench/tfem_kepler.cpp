@@ -1,0 +1,31 @@
+// tfem's schemes on the Kepler problem, e = 0.6 (models/kepler.toml, Hamiltonian form):
+// cG(k) + gauss:k for k = 1..6 (order 2k). The steps are uniform, so the pericentre
+// (speed 2, r = 0.4) sets the step the whole orbit pays for; step counts per order run
+// from visibly inaccurate down to round-off.
+#include "problems.hpp"
+#include "tfem_runs.hpp"
+#include "wp_kepler_k1_gauss_1.hpp"
+#include "wp_kepler_k2_gauss_2.hpp"
+#include "wp_kepler_k3_gauss_3.hpp"
+#include "wp_kepler_k4_gauss_4.hpp"
+#include "wp_kepler_k5_gauss_5.hpp"
+#include "wp_kepler_k6_gauss_6.hpp"
+
+namespace bench {
+
+void add_tfem_kepler_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out) {
+  namespace g = tfem_generated;
+  const kepler p;
+  const double r = opt.quick ? 4.0 : 2.0;
+  auto counts = [&](double per_unit_min, double per_unit_max, double ratio) {
+    return step_counts(std::lround(per_unit_min * c.T), std::lround(per_unit_max * c.T), ratio);
+  };
+  add_tfem_tasks<g::kepler_k1_gauss_1::scheme>(p, c.T, counts(10, 40960, r * r), out);
+  add_tfem_tasks<g::kepler_k2_gauss_2::scheme>(p, c.T, counts(10, 2560, r), out);
+  add_tfem_tasks<g::kepler_k3_gauss_3::scheme>(p, c.T, counts(5, 640, r), out);
+  add_tfem_tasks<g::kepler_k4_gauss_4::scheme>(p, c.T, counts(4, 256, r), out);
+  add_tfem_tasks<g::kepler_k5_gauss_5::scheme>(p, c.T, counts(4, 128, r), out);
+  add_tfem_tasks<g::kepler_k6_gauss_6::scheme>(p, c.T, counts(4, 128, r), out);
+}
+
+}  // namespace bench
