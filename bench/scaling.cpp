@@ -94,8 +94,6 @@ struct model_row {
   double gen_wall = NAN, gen_cpu = NAN, compile_wall = NAN, compile_cpu = NAN;
   double gradient_ns = NAN;
   bool built = false;
-  bool stack_limit_lifted = false;  // compiled with -DEIGEN_STACK_ALLOCATION_LIMIT=0 (see measure)
-  double failed_compile_wall = 0.0, failed_compile_cpu = 0.0;  // the refused first attempt
   std::string failure;
   std::vector<iteration_row> runs;
 };
@@ -103,6 +101,20 @@ struct model_row {
 std::string cxx() {
   const char* e = std::getenv("CXX");
   return e && *e ? e : "c++";
+}
+
+// The optimisation flags of the runner cache (generator/src/build_cache.cpp), so that the
+// scaling measures what `tfem run` runs.
+std::vector<std::string> runner_optimisation_flags() {
+  const char* portable = std::getenv("TFEM_PORTABLE");
+  if (portable && *portable && std::string(portable) != "0") return {"-O2"};
+  return {"-O3", "-march=native", "-ffp-contract=off"};
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
+  return out;
 }
 
 // Steps per timed integration: about the same work for every size.
@@ -146,23 +158,14 @@ model_row measure(const scaling_model& m, int k, const std::string& form, const 
   const std::string src = TFEM_BENCH_SOURCE_DIR;
   const std::string ns = "tfem_generated::" + m.name + "_k" + std::to_string(k) + "_gauss_" + std::to_string(k) +
                          (form == "auto" ? "" : "_" + form);
-  // The runner cache's flags (generator/src/build_cache.cpp), plus bench/ for iterations.hpp.
-  std::vector<std::string> compile = {cxx(), "-std=c++17", "-O2", "-DNDEBUG", "-I", src + "/runtime", "-I",
-                                      TFEM_BENCH_EIGEN_INCLUDE, "-I", src + "/bench", "-I", dir.string(),
-                                      "-DTFEM_SCHEME_HEADER=\"" + id + ".hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme",
-                                      src + "/bench/scaling_driver.cpp", "-o", driver.string()};
-  process_result cc = run_process(compile, true);
-  // Above 128 KiB (n_unknowns > 128) Eigen refuses the runtime's fixed-size tangent on the
-  // stack; the runner cache fails there. Measured anyway, with Eigen's limit lifted (the
-  // default 8 MiB stack holds it), and said so.
-  if (cc.status != 0 && cc.output.find("OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG") != std::string::npos) {
-    std::printf(" (Eigen's stack limit, again with -DEIGEN_STACK_ALLOCATION_LIMIT=0)");
-    compile.insert(compile.begin() + 4, "-DEIGEN_STACK_ALLOCATION_LIMIT=0");
-    const double first_wall = cc.wall_seconds, first_cpu = cc.cpu_seconds;
-    cc = run_process(compile, true);
-    row.stack_limit_lifted = true;
-    row.failed_compile_wall = first_wall, row.failed_compile_cpu = first_cpu;
-  }
+  // The runner cache's flags (generator/src/build_cache.cpp: -O3 -march=native
+  // -ffp-contract=off, or -O2 with TFEM_PORTABLE=1), plus bench/ for iterations.hpp.
+  std::vector<std::string> compile = {cxx(), "-std=c++17"};
+  for (const auto& f : runner_optimisation_flags()) compile.push_back(f);
+  compile.insert(compile.end(), {"-DNDEBUG", "-I", src + "/runtime", "-I", TFEM_BENCH_EIGEN_INCLUDE, "-I", src + "/bench",
+                                 "-I", dir.string(), "-DTFEM_SCHEME_HEADER=\"" + id + ".hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme",
+                                 src + "/bench/scaling_driver.cpp", "-o", driver.string()});
+  const process_result cc = run_process(compile, true);
   row.compile_wall = cc.wall_seconds, row.compile_cpu = cc.cpu_seconds;
   if (cc.status != 0) {
     row.failure = "compiling the driver failed";
@@ -282,7 +285,7 @@ void write_plot(const std::vector<model_row>& rows, const std::string& dir, cons
     gp << "$g_" << family << " << EOD\n" << gen.str() << "EOD\n$c_" << family << " << EOD\n" << comp.str() << "EOD\n";
     build_curves.push_back("$g_" + family), build_titles.push_back(family + " tfem gen");
     build_styles.push_back(std::string("lw 2 lc rgb '#984ea3' pt ") + (family == "fpu" ? "7 dt 1" : "5 dt 2"));
-    build_curves.push_back("$c_" + family), build_titles.push_back(family + " compile (c++ -O2)");
+    build_curves.push_back("$c_" + family), build_titles.push_back(family + " compile (c++ " + joined(runner_optimisation_flags()) + ")");
     build_styles.push_back(std::string("lw 2 lc rgb '#a65628' pt ") + (family == "fpu" ? "7 dt 1" : "5 dt 2"));
   }
   gp << "set terminal pngcairo size 1400,600 font ',11'\n"
@@ -312,24 +315,24 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
   std::ofstream csv(dir + "/" + base + ".csv");
   csv << "family,model,size,n_state,k,form,n_unknowns,h,steps,gen_wall_s,gen_cpu_s,compile_wall_s,compile_cpu_s,"
          "gradient_ns,iteration,available,ok,ns_per_step,sweeps_per_step,iterations_per_step,evaluations_per_step,"
-         "steps_fixed_point,steps_simplified_newton,steps_newton,fixed_point_over_sweeps_k_gradient,eigen_stack_limit_lifted\n";
+         "steps_fixed_point,steps_simplified_newton,steps_newton,fixed_point_over_sweeps_k_gradient\n";
   char line[1024];
   for (const auto& r : rows) {
     if (!r.built) {
-      std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,,,%g,%ld,%.3f,%.3f,%.3f,%.3f,,,0,0,,,,,,,,,%d\n", r.model.family.c_str(),
+      std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,,,%g,%ld,%.3f,%.3f,%.3f,%.3f,,,0,0,,,,,,,,\n", r.model.family.c_str(),
                     r.model.name.c_str(), r.model.size, r.model.n_state, r.k, r.model.h, r.steps, r.gen_wall, r.gen_cpu,
-                    r.compile_wall, r.compile_cpu, r.stack_limit_lifted ? 1 : 0);
+                    r.compile_wall, r.compile_cpu);
       csv << line;
       continue;
     }
     for (const auto& ir : r.runs) {
       std::snprintf(line, sizeof line,
-                    "%s,%s,%d,%d,%d,%s,%d,%g,%ld,%.3f,%.3f,%.3f,%.3f,%.2f,%s,%d,%d,%.1f,%.3f,%.3f,%.3f,%g,%g,%g,%.3f,%d\n",
+                    "%s,%s,%d,%d,%d,%s,%d,%g,%ld,%.3f,%.3f,%.3f,%.3f,%.2f,%s,%d,%d,%.1f,%.3f,%.3f,%.3f,%g,%g,%g,%.3f\n",
                     r.model.family.c_str(), r.model.name.c_str(), r.model.size, r.model.n_state, r.k, r.form.c_str(),
                     r.n_unknowns, r.model.h, r.steps, r.gen_wall, r.gen_cpu, r.compile_wall, r.compile_cpu, r.gradient_ns,
                     ir.iteration.c_str(), ir.available ? 1 : 0, ir.ok ? 1 : 0, ir.ns_per_step, ir.sweeps_per_step,
                     ir.iterations_per_step, ir.evaluations_per_step, ir.steps_by_kind[1], ir.steps_by_kind[2],
-                    ir.steps_by_kind[3], fixed_point_overhead(r, ir), r.stack_limit_lifted ? 1 : 0);
+                    ir.steps_by_kind[3], fixed_point_overhead(r, ir));
       csv << line;
     }
   }
@@ -344,7 +347,7 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
         "`tfem gen --k K --quadrature gauss:K --form "
      << form
      << " --iteration auto`, compiles bench/scaling_driver.cpp against the header\n"
-        "with the runner cache's flags (`c++ -std=c++17 -O2 -DNDEBUG`, "
+        "with the runner cache's flags (`c++ -std=c++17 " << joined(runner_optimisation_flags()) << " -DNDEBUG`, "
      << cxx()
      << "), and runs it: for each iteration\n"
         "`integrate_n_steps` with an empty observer from the model's initial state, process CPU time, best\n"
@@ -363,8 +366,7 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
   for (std::size_t i = 0; i < std::size(all_iterations); ++i) md << " --- |";
   md << " --- |\n";
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "| %s%s | %d | %d | %d | %ld | %.1f (%.1f) | %.1f (%.1f) | %.1f |", r.model.name.c_str(),
-                  r.stack_limit_lifted ? " (*)" : "",
+    std::snprintf(line, sizeof line, "| %s | %d | %d | %d | %ld | %.1f (%.1f) | %.1f (%.1f) | %.1f |", r.model.name.c_str(),
                   r.k, r.model.n_state, r.n_unknowns, r.steps, r.gen_wall, r.gen_cpu, r.compile_wall, r.compile_cpu,
                   r.gradient_ns);
     md << line;
@@ -392,13 +394,6 @@ void write_outputs(const std::vector<model_row>& rows, const sweep_options& opt,
     else std::snprintf(line, sizeof line, " |\n");
     md << line;
   }
-  bool lifted = false;
-  for (const auto& r : rows) lifted = lifted || r.stack_limit_lifted;
-  if (lifted)
-    md << "\n(*) The standard flags fail: the runtime's fixed-size tangent (n_unknowns^2 doubles) exceeds\n"
-        "Eigen's 128 KiB stack allocation limit (OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG), so `tfem run` and\n"
-        "`tfem_add_stepper` cannot build this model today. Compiled again with\n"
-        "-DEIGEN_STACK_ALLOCATION_LIMIT=0 to measure it; compile time is that second compilation.\n";
   md << "\nn/a: the runtime measured has no such iteration; n/a (header): the generated header does not\n"
         "support it (the fixed point of the eliminated form needs the header's fixed_point_map).\n"
         "The iteration counts are per step: "

@@ -210,6 +210,8 @@ struct scheme {
     f[5] = -(t_7 - 4.0 * ((q6 * q6) * q6));
   }
 
+  // Whether M (so M^-1) is diagonal: the fixed-point map then scales by its diagonal.
+  static constexpr bool mass_matrix_diagonal = true;
   // M^-1 of the constant mass matrix (derived symbolically by the generator); returns 1
   // if M is not positive definite (Sylvester's criterion).
   static int mass_matrix_inverse([[maybe_unused]] const parameters& P, double (&Mi)[ndof][ndof]) {

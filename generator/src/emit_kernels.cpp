@@ -526,6 +526,7 @@ void header_writer::mass_matrix_inverse() {
     // Singular for every parameter value: the fault is reported at run time, like the
     // other forms' singular mass matrices.
     out_ << "  // M^-1 of the constant mass matrix: M is singular (the generator found no inverse).\n"
+         << "  static constexpr bool mass_matrix_diagonal = false;\n"
          << "  static int mass_matrix_inverse(const parameters&, double (&)[ndof][ndof]) { return 1; }\n\n";
     return;
   }
@@ -536,7 +537,9 @@ void header_writer::mass_matrix_inverse() {
   for (unsigned i = 0; i < n; ++i)
     for (unsigned j = 0; j < n; ++j) entries.push_back(prog.add_output(Mi(i, j).normal()));
   const std::string temps = prog.temporaries("    ");
-  out_ << "  // M^-1 of the constant mass matrix (derived symbolically by the generator); returns 1\n"
+  out_ << "  // Whether M (so M^-1) is diagonal: the fixed-point map then scales by its diagonal.\n"
+       << "  static constexpr bool mass_matrix_diagonal = " << (diagonal ? "true" : "false") << ";\n"
+       << "  // M^-1 of the constant mass matrix (derived symbolically by the generator); returns 1\n"
        << "  // if M is not positive definite (Sylvester's criterion).\n"
        << "  static int mass_matrix_inverse([[maybe_unused]] const parameters& P, double (&Mi)[ndof][ndof]) {\n"
        << temps;

@@ -270,7 +270,7 @@ class cg_stepper {
         return stage_newton_.solve(x, state_norm, residual, options_, control.max_contraction);
       } else if constexpr (has_residual_tangent<Scheme>::value) {
         auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
-                                    Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
+                                    square_matrix<double, n_unknowns>& K) {
           return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
         };
         step_report r = frozen_tangent_solve<n_unknowns>(x, state_norm, residual_tangent, residual, options_, lu,
@@ -281,7 +281,7 @@ class cg_stepper {
     }
     if constexpr (has_residual_tangent<Scheme>::value) {
       auto residual_tangent = [&](const unknowns_type& u, unknowns_type& R,
-                                  Eigen::Matrix<double, n_unknowns, n_unknowns>& K) {
+                                  square_matrix<double, n_unknowns>& K) {
         return Scheme::residual_tangent(parameters_, z1.data(), u.data(), h, R.data(), K.data());
       };
       step_report r = newton_solve<n_unknowns>(x, state_norm, residual_tangent, residual, options_, lu);

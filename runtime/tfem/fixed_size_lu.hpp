@@ -16,6 +16,7 @@
 // needs no separate scan of the tangent for singularity (newton.hpp).
 #pragma once
 #include <Eigen/Core>
+#include <tfem/square_matrix.hpp>
 #include <cfloat>
 #include <cmath>
 #include <utility>
@@ -27,7 +28,7 @@ class fixed_size_lu {
   static_assert(N >= 1, "at least one unknown");
 
  public:
-  using matrix_type = Eigen::Matrix<double, N, N>;
+  using matrix_type = square_matrix<double, N>;  // dynamic storage above Eigen's stack limit
   using vector_type = Eigen::Matrix<double, N, 1>;
 
   // Factorises P K = L U. Returns false (and leaves the factors unusable) if a pivot, the
@@ -136,7 +137,10 @@ class fixed_size_lu {
     }
   }
 
-  matrix_type lu_ = matrix_type::Zero();
+  // Not zeroed: compute() overwrites it, and a step that never factorises (the fixed point)
+  // would otherwise pay for clearing N^2 doubles (a third of a fixed-point step of the
+  // outer solar system, measured with callgrind).
+  matrix_type lu_ = make_square_matrix<double, N>();
   int row_of_pivot_[N] = {};
 };
 

@@ -102,9 +102,8 @@ step_report newton_solve(Eigen::Matrix<double, N, 1>& x, double state_norm,
                          ResidualTangentFn&& residual_tangent, ResidualFn&& residual,
                          const newton_options& options, fixed_size_lu<N>& lu) {
   using vector = Eigen::Matrix<double, N, 1>;
-  using matrix = Eigen::Matrix<double, N, N>;
   vector R = vector::Zero(), dx;
-  matrix K;
+  square_matrix<double, N> K = make_square_matrix<double, N>();
   step_report report;
   const double increment_limit = options.increment_tol * std::fmax(1.0, state_norm);
   double tangent_norm = 1.0;  // ||K||_inf of the last tangent, at the convergence test

@@ -93,8 +93,8 @@ class stage_simplified_newton {
   static constexpr int N = Scheme::n_unknowns;
   static_assert(N == s * n, "stage form: s stages of n_state unknowns");
   using vector = Eigen::Matrix<double, N, 1>;
-  using rmatrix = Eigen::Matrix<double, n, n>;
-  using cmatrix = Eigen::Matrix<std::complex<double>, n, n>;
+  using rmatrix = square_matrix<double, n>;  // dynamic storage above Eigen's stack limit
+  using cmatrix = square_matrix<std::complex<double>, n>;
   using cvector = Eigen::Matrix<std::complex<double>, n, 1>;
 
   static const stage_eigenstructure<s>& eigen() {
@@ -109,7 +109,7 @@ class stage_simplified_newton {
     if (!E.ok) return newton_status::singular_tangent;
     double g[n], hs[Scheme::n_hessian > 0 ? Scheme::n_hessian : 1];
     if (Scheme::gradient_hessian(P, z1, g, hs) != 0) return newton_status::singular_mass_matrix;
-    rmatrix hess = rmatrix::Zero();
+    rmatrix hess = rmatrix::Zero(n, n);
     for (int e = 0; e < Scheme::n_hessian; ++e) {
       hess(Scheme::hessian_pattern[e][0], Scheme::hessian_pattern[e][1]) = hs[e];
       hess(Scheme::hessian_pattern[e][1], Scheme::hessian_pattern[e][0]) = hs[e];
@@ -121,10 +121,10 @@ class stage_simplified_newton {
     tangent_norm_ = 1.0 + h * E.a_norm * J_.cwiseAbs().rowwise().sum().maxCoeff();
     for (int j = 0; j < s; ++j) {
       if (E.kind[j] == 0) {
-        const rmatrix Mj = rmatrix::Identity() - (h * E.lambda[j].real()) * J_;
+        const rmatrix Mj = rmatrix::Identity(n, n) - (h * E.lambda[j].real()) * J_;
         if (!real_lu_[j].compute(Mj)) return newton_status::singular_tangent;
       } else if (E.kind[j] == 1) {
-        const cmatrix Mj = cmatrix::Identity() - (h * E.lambda[j]) * J_.template cast<std::complex<double>>();
+        const cmatrix Mj = cmatrix::Identity(n, n) - (h * E.lambda[j]) * J_.template cast<std::complex<double>>();
         complex_lu_[j].compute(Mj);
         if (!(std::abs(complex_lu_[j].determinant()) > 0)) return newton_status::singular_tangent;
       }
@@ -195,7 +195,7 @@ class stage_simplified_newton {
     r.status = s;
     return r;
   }
-  rmatrix J_;
+  rmatrix J_ = rmatrix::Zero(n, n);
   double tangent_norm_ = 1.0;
   fixed_size_lu<n> real_lu_[s];
   Eigen::PartialPivLU<cmatrix> complex_lu_[s];
@@ -210,9 +210,8 @@ step_report frozen_tangent_solve(Eigen::Matrix<double, N, 1>& x, double state_no
                                  const newton_options& options, fixed_size_lu<N>& lu,
                                  double max_contraction = 1.0) {
   using vector = Eigen::Matrix<double, N, 1>;
-  using matrix = Eigen::Matrix<double, N, N>;
   vector R = vector::Zero();
-  matrix K;
+  square_matrix<double, N> K = make_square_matrix<double, N>();
   step_report report;
   report.used = iteration_kind::simplified_newton;
   report.jacobians = 1;

@@ -14,12 +14,12 @@ namespace {
 
 template <int N>
 void expect_same_as_eigen(unsigned seed, int trials) {
-  using matrix = Eigen::Matrix<double, N, N>;
+  using matrix = tfem::square_matrix<double, N>;  // fixed size up to Eigen's stack limit
   using vector = Eigen::Matrix<double, N, 1>;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int t = 0; t < trials; ++t) {
-    matrix K;
+    matrix K = tfem::make_square_matrix<double, N>();
     vector b;
     for (int i = 0; i < N; ++i) {
       b(i) = u(rng);
@@ -66,6 +66,36 @@ TEST(FixedSizeLu, SameFactorsAsEigenPartialPivLu) {
   expect_same_as_eigen<16>(16, 50);  // the largest unrolled size
   expect_same_as_eigen<17>(17, 50);  // the smallest with loops
   expect_same_as_eigen<30>(30, 20);
+}
+
+// Above Eigen's stack allocation limit (128 KiB: 128 x 128 doubles) the factors live on the
+// heap; the same code must still build and solve (a 100-body problem has 300+ unknowns).
+TEST(FixedSizeLu, BeyondEigensStackLimit) {
+  static_assert(tfem::fits_eigen_stack_limit<double, 128>, "128 x 128 doubles are 128 KiB");
+  static_assert(!tfem::fits_eigen_stack_limit<double, 129>, "the first size on the heap");
+  static_assert(tfem::square_matrix<double, 129>::RowsAtCompileTime == Eigen::Dynamic, "dynamic storage");
+  expect_same_as_eigen<129>(129, 3);
+  expect_same_as_eigen<260>(260, 2);
+
+  // Newton on a linear system of that size: one update reaches the solution.
+  constexpr int N = 260;
+  using vec = Eigen::Matrix<double, N, 1>;
+  using mat = tfem::square_matrix<double, N>;
+  mat A = mat::Identity(N, N) * 4.0;
+  for (int i = 0; i + 1 < N; ++i) A(i, i + 1) = A(i + 1, i) = 1.0;
+  const vec b = vec::LinSpaced(N, -1.0, 1.0);
+  auto residual = [&](const vec& x, vec& R) {
+    R = A * x - b;
+    return 0;
+  };
+  auto residual_tangent = [&](const vec& x, vec& R, mat& K) {
+    K = A;
+    return residual(x, R);
+  };
+  vec x = vec::Zero();
+  const auto rep = tfem::newton_solve<N>(x, 1.0, residual_tangent, residual, tfem::newton_options{});
+  EXPECT_EQ(rep.status, tfem::newton_status::converged);
+  EXPECT_LE((A * x - b).lpNorm<Eigen::Infinity>(), 1e-14);
 }
 
 TEST(FixedSizeLu, PivotsOnTheLargestEntry) {

@@ -10,6 +10,8 @@
 // are laid out as x[(J-2) * ndof + i].
 #pragma once
 
+#include <type_traits>
+
 #include "inline.hpp"
 
 namespace tfem::forms {
@@ -24,20 +26,50 @@ inline void eliminated_stage_value(int l, const double* z1, const double* x, dou
   }
 }
 
+// Whether the scheme's constant mass matrix is diagonal (headers of older generators do not
+// say: dense).
+template <class S, class = void>
+struct has_mass_matrix_diagonal_flag : std::false_type {};
+template <class S>
+struct has_mass_matrix_diagonal_flag<S, std::void_t<decltype(S::mass_matrix_diagonal)>> : std::true_type {};
+template <class S>
+constexpr bool mass_matrix_is_diagonal() {
+  if constexpr (has_mass_matrix_diagonal_flag<S>::value)
+    return S::mass_matrix_diagonal;
+  else
+    return false;
+}
+
+// out = M v for the scheme's constant M (n x n, as mass_matrix or mass_matrix_inverse write
+// it). For a diagonal M only its diagonal is read: the same doubles as the dense product,
+// whose other terms are exact zeros, without its n^2 multiplications, and the compiler
+// drops the stores of the zero entries (N-body: 18 instead of 324 per product).
+template <class S>
+inline void constant_mass_product(const double (&M)[S::ndof][S::ndof], const double* v, double* out) {
+  constexpr int n = S::ndof;
+  if constexpr (mass_matrix_is_diagonal<S>()) {
+    for (int i = 0; i < n; ++i) out[i] = M[i][i] * v[i];
+  } else {
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) s += M[i][j] * v[j];
+      out[i] = s;
+    }
+  }
+}
+
 // R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1: the linear part (R1 + K1 q^ of Tables II-IV).
 template <class S>
 inline void eliminated_residual_start(const typename S::parameters& P, const double* z1, const double* x, double h,
                                       double* R, double (&Mc)[S::ndof][S::ndof]) {
   constexpr int n = S::ndof;
   S::mass_matrix(P, Mc);
+  double Mx[S::k][n];  // M Dq_J
+  for (int J = 0; J < S::k; ++J) constant_mass_product<S>(Mc, x + J * n, Mx[J]);
   for (int I = 0; I < S::k; ++I)
     for (int i = 0; i < n; ++i) {
       double s = 0.0;
-      for (int J = 0; J < S::k; ++J) {
-        double mx = 0.0;
-        for (int j = 0; j < n; ++j) mx += Mc[i][j] * x[J * n + j];
-        s += S::E[I][J] * mx;
-      }
+      for (int J = 0; J < S::k; ++J) s += S::E[I][J] * Mx[J][i];
       R[I * n + i] = s / h + S::e[I] * z1[n + i];
     }
 }
@@ -80,12 +112,7 @@ inline int eliminated_fixed_point_map(const typename S::parameters& P, const dou
       for (int i = 0; i < n; ++i) b[I][i] += h * S::W[I][l] * f[i];
   }
   double mb[S::k][n];  // M^-1 b_J
-  for (int J = 0; J < S::k; ++J)
-    for (int i = 0; i < n; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < n; ++j) s += Mi[i][j] * b[J][j];
-      mb[J][i] = s;
-    }
+  for (int J = 0; J < S::k; ++J) constant_mass_product<S>(Mi, b[J], mb[J]);
   for (int I = 0; I < S::k; ++I)
     for (int i = 0; i < n; ++i) {
       double s = 0.0;
@@ -131,12 +158,7 @@ inline int eliminated_nodes_from_unknowns(const typename S::parameters& P, const
   double Mc[n][n];
   S::mass_matrix(P, Mc);
   double Mx[S::k][n];
-  for (int L = 0; L < S::k; ++L)
-    for (int i = 0; i < n; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < n; ++j) s += Mc[i][j] * x[L * n + j];
-      Mx[L][i] = s;
-    }
+  for (int L = 0; L < S::k; ++L) constant_mass_product<S>(Mc, x + L * n, Mx[L]);
   for (int J = 0; J < S::k; ++J)
     for (int i = 0; i < n; ++i) {
       double s = 0.0;

@@ -41,9 +41,9 @@ inline int stage_gradients_hessians(const typename S::parameters& P, const doubl
   return 0;
 }
 
-// R_l = Y_l - h sum_m a_lm Jmat G_m from the stage gradients G.
+// Phi_l = h sum_m a_lm Jmat G_m from the stage gradients G (Jmat G = (dH/dp, -dH/dq)).
 template <class S>
-inline void stage_residual_from_gradients(const double* y, double h, const double (*G)[S::n_state], double* R) {
+inline void stage_map_from_gradients(double h, const double (*G)[S::n_state], double* phi) {
   constexpr int n = S::ndof, ns = S::n_state;
   for (int l = 0; l < S::n_quad; ++l)
     for (int i = 0; i < n; ++i) {
@@ -52,9 +52,16 @@ inline void stage_residual_from_gradients(const double* y, double h, const doubl
         sq += S::a[l][m] * G[m][n + i];
         sp += S::a[l][m] * G[m][i];
       }
-      R[l * ns + i] = y[l * ns + i] - h * sq;
-      R[l * ns + n + i] = y[l * ns + n + i] + h * sp;
+      phi[l * ns + i] = h * sq;
+      phi[l * ns + n + i] = -h * sp;
     }
+}
+
+// R_l = Y_l - Phi_l from the stage gradients G.
+template <class S>
+inline void stage_residual_from_gradients(const double* y, double h, const double (*G)[S::n_state], double* R) {
+  stage_map_from_gradients<S>(h, G, R);
+  for (int c = 0; c < S::n_unknowns; ++c) R[c] = y[c] - R[c];
 }
 
 // The residual R(Y) above.
@@ -67,25 +74,14 @@ TFEM_FORMS_INLINE int stage_residual(const typename S::parameters& P, const doub
   return 0;
 }
 
-// Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y), i.e. S = identity.
-// The same gradient evaluations as the residual; Lipschitz constant h |a| L for a
-// gradient with Lipschitz constant L.
+// Phi(Y) above: R = Y - Phi(Y), i.e. S = identity. The same gradient evaluations as the
+// residual; Lipschitz constant h |a| L for a gradient with Lipschitz constant L.
 template <class S>
 TFEM_FORMS_INLINE int stage_fixed_point_map(const typename S::parameters& P, const double* z1, const double* y, double h,
                                  double* phi) {
-  constexpr int n = S::ndof, ns = S::n_state;
   double G[S::n_quad][S::n_state];
   if (const int fault = stage_gradients<S>(P, z1, y, G)) return fault;
-  for (int l = 0; l < S::n_quad; ++l)
-    for (int i = 0; i < n; ++i) {
-      double sq = 0.0, sp = 0.0;
-      for (int m = 0; m < S::n_quad; ++m) {
-        sq += S::a[l][m] * G[m][n + i];
-        sp += S::a[l][m] * G[m][i];
-      }
-      phi[l * ns + i] = h * sq;
-      phi[l * ns + n + i] = -h * sp;
-    }
+  stage_map_from_gradients<S>(h, G, phi);
   return 0;
 }
 
