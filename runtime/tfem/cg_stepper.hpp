@@ -96,7 +96,7 @@ class cg_stepper {
     Scheme::unknowns_from_nodes(dz.data(), x.data());
 
     const state_type z1 = z;
-    fixed_size_lu<n_unknowns> lu;
+    auto& lu = lu_;
     bool have_lu = false;
     step_report report = solve(z1, h, x, lu, have_lu);
     if (report.status != newton_status::converged) return report;
@@ -391,6 +391,10 @@ class cg_stepper {
   int preferred_ = 0;
   int steps_until_probe_ = 0;
   int probe_interval_ = 16;
+  // The factorised tangent of the current step (a member, not a local: above Eigen's stack
+  // limit its storage is on the heap, and a per-step allocation of it cost a fixed-point
+  // step of 256 unknowns 18x its gradient evaluations).
+  fixed_size_lu<n_unknowns> lu_;
   struct no_stage_newton {};
   std::conditional_t<is_stage_form<Scheme>() && has_gradient_hessian<Scheme>::value,
                      stage_simplified_newton<Scheme>, no_stage_newton>
