@@ -35,15 +35,23 @@ if(TFEM_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
-# Studies and benchmarks (not tests; `tfem study|bench|stress`).
+# Studies and benchmarks (not tests; `tfem study|bench|stress`). Not part of the default
+# build: `tfem study|bench|stress` builds its program on first use (and whenever its
+# sources changed); `cmake --build build --target tools` builds them all.
 if(TFEM_BUILD_TOOLS)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    add_subdirectory(bench)
+    add_subdirectory(bench EXCLUDE_FROM_ALL)
   endif()
   foreach(tool study stress)
     if(EXISTS ${PROJECT_SOURCE_DIR}/${tool}/CMakeLists.txt)
-      add_subdirectory(${tool})
+      add_subdirectory(${tool} EXCLUDE_FROM_ALL)
+    endif()
+  endforeach()
+  add_custom_target(tools)
+  foreach(t tfem_study tfem_stress tfem_bench bench_step bench_wp_profile bench_handwritten_profile)
+    if(TARGET ${t})
+      add_dependencies(tools ${t})
     endif()
   endforeach()
 endif()

@@ -1,5 +1,5 @@
 // The driver of `tfem bench --only scaling` (scaling.cpp): compiled at run time against one
-// generated header, like the runner cache compiles runner.cpp (-DTFEM_SCHEME_HEADER,
+// generated header, like the runner cache compiles scheme_main.cpp (-DTFEM_SCHEME_HEADER,
 // -DTFEM_SCHEME). For each iteration asked for it runs integrate_n_steps with an empty
 // observer from the model's initial state, timed in process CPU time (best of the
 // repetitions, each repeating the integration for at least MIN_SECONDS), and it times one

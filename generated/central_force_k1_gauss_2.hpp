@@ -38,6 +38,9 @@ struct scheme {
     double m = 1.0;
     double mu = 1.0;
   };
+  static constexpr int n_parameters = 2;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"m", "mu"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::m, &parameters::mu};
 
   // A_IJ = int_0^1 M~_I M'_J d alpha, J = 2..k+1 (exact rationals).
   static constexpr double A[k][k] = {{1.0}};

@@ -41,6 +41,9 @@ struct scheme {
     double g = 9.81;
     double l = 1.0;
   };
+  static constexpr int n_parameters = 3;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"M", "g", "l"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::M, &parameters::g, &parameters::l};
 
   // 8-point Gauss-Legendre on [0, 1] (rounded from 60 digits), for the cancellation guard.
   static constexpr double guard_nodes[8] = {0.019855071751231884, 0.10166676129318664, 0.2372337950418355, 0.4082826787521751, 0.591717321247825, 0.7627662049581645, 0.8983332387068134, 0.9801449282487681};

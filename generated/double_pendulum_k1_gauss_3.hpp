@@ -39,6 +39,9 @@ struct scheme {
     double g = 9.81;
     double l = 1.0;
   };
+  static constexpr int n_parameters = 3;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"M", "g", "l"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::M, &parameters::g, &parameters::l};
 
   // A_IJ = int_0^1 M~_I M'_J d alpha, J = 2..k+1 (exact rationals).
   static constexpr double A[k][k] = {{1.0}};

@@ -40,12 +40,24 @@ struct scheme {
     double g = 9.81;
     double l = 1.0;
   };
+  static constexpr int n_parameters = 3;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"M", "g", "l"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::M, &parameters::g, &parameters::l};
 
   // Quadrature midpoint, nodes xi_l = 1/2 (closed form).
   // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),
   // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments
   // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.
   static constexpr double a[n_quad][n_quad] = {{(1.0 / 2)}};
+  // a = T diag(lambda) T^-1 (complex numbers as {re, im}; kind 0: a real eigenvalue, 1 and 2:
+  // a conjugate pair), for simplified Newton's blocks I - h lambda_j J. Computed by the
+  // generator in double (Eigen's EigenSolver): it shapes the iteration matrix only.
+  static constexpr bool a_eigen_ok = true;
+  static constexpr double a_norm = 0.5;
+  static constexpr double a_lambda[n_quad][2] = {{0.5, 0.0}};
+  static constexpr int a_lambda_kind[n_quad] = {0};
+  static constexpr double a_T[n_quad][n_quad][2] = {{{1.0, 0.0}}};
+  static constexpr double a_T_inv[n_quad][n_quad][2] = {{{1.0, 0.0}}};
   static constexpr double D[k][n_quad] = {{2.0}};
   // N_Jl = M_J(xi_l), J = 2..k+1: Y_l = sum_J N_Jl d_J (M_1 drops out, (43)).
   static constexpr double N[k][n_quad] = {{(1.0 / 2)}};

@@ -39,6 +39,9 @@ struct scheme {
   struct parameters {
     double omega = 5e+01;
   };
+  static constexpr int n_parameters = 1;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"omega"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::omega};
 
   // Eliminated form, in increments Dq_J = q_J - q_1 (rows of E and G sum to zero):
   //   R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1 + h sum_l W_Il dV/dq(q(xi_l))   (Tables II-IV: R1, K1)
@@ -186,6 +189,16 @@ struct scheme {
     Mc[5][5] = 1.0;
   }
 
+  // The diagonal of M (M is diagonal).
+  static void mass_matrix_diagonal_entries([[maybe_unused]] const parameters& P, double (&Md)[ndof]) {
+    Md[0] = 1.0;
+    Md[1] = 1.0;
+    Md[2] = 1.0;
+    Md[3] = 1.0;
+    Md[4] = 1.0;
+    Md[5] = 1.0;
+  }
+
   // dV/dq at q.
   static void force([[maybe_unused]] const parameters& P, const double* z, double* f) {
     const double q1 = z[0];
@@ -258,6 +271,24 @@ struct scheme {
     Mi[5][3] = 0.0;
     Mi[5][4] = 0.0;
     Mi[5][5] = 1.0;
+    return 0;
+  }
+
+  // The diagonal of M^-1 (M is diagonal); returns 1 if M is not positive definite.
+  static int mass_matrix_inverse_diagonal_entries([[maybe_unused]] const parameters& P, double (&Mid)[ndof]) {
+    const double minor0_ = 1.0;
+    const double minor1_ = 1.0;
+    const double minor2_ = 1.0;
+    const double minor3_ = 1.0;
+    const double minor4_ = 1.0;
+    const double minor5_ = 1.0;
+    if (!(minor0_ > 0 && minor1_ > 0 && minor2_ > 0 && minor3_ > 0 && minor4_ > 0 && minor5_ > 0)) return 1;
+    Mid[0] = 1.0;
+    Mid[1] = 1.0;
+    Mid[2] = 1.0;
+    Mid[3] = 1.0;
+    Mid[4] = 1.0;
+    Mid[5] = 1.0;
     return 0;
   }
 

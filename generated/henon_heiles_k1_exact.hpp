@@ -37,6 +37,9 @@ struct scheme {
   struct parameters {
     double E0 = 0.125;
   };
+  static constexpr int n_parameters = 1;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"E0"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::E0};
 
   // A_IJ = int_0^1 M~_I M'_J d alpha, J = 2..k+1 (exact rationals).
   static constexpr double A[k][k] = {{1.0}};

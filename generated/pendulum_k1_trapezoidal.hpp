@@ -39,6 +39,9 @@ struct scheme {
     double l = 1.0;
     double m = 1.0;
   };
+  static constexpr int n_parameters = 3;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"g", "l", "m"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::g, &parameters::l, &parameters::m};
 
   // A_IJ = int_0^1 M~_I M'_J d alpha, J = 2..k+1 (exact rationals).
   static constexpr double A[k][k] = {{1.0}};

@@ -40,12 +40,24 @@ struct scheme {
     double l = 1.0;
     double m = 1.0;
   };
+  static constexpr int n_parameters = 3;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"g", "l", "m"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::g, &parameters::l, &parameters::m};
 
   // Quadrature gauss:2, nodes xi_l = 1/2-1/6*sqrt(3), 1/2+1/6*sqrt(3) (closed form).
   // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),
   // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments
   // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.
   static constexpr double a[n_quad][n_quad] = {{(1.0 / 4), -0.03867513459481288}, {0.5386751345948129, (1.0 / 4)}};
+  // a = T diag(lambda) T^-1 (complex numbers as {re, im}; kind 0: a real eigenvalue, 1 and 2:
+  // a conjugate pair), for simplified Newton's blocks I - h lambda_j J. Computed by the
+  // generator in double (Eigen's EigenSolver): it shapes the iteration matrix only.
+  static constexpr bool a_eigen_ok = true;
+  static constexpr double a_norm = 0.7886751345948129;
+  static constexpr double a_lambda[n_quad][2] = {{0.25, 0.14433756729740643}, {0.25, -0.14433756729740643}};
+  static constexpr int a_lambda_kind[n_quad] = {1, 2};
+  static constexpr double a_T[n_quad][n_quad][2] = {{{-0.2588190451025208, 0.0}, {-0.2588190451025208, -0.0}}, {{0.0, 0.9659258262890684}, {0.0, -0.9659258262890684}}};
+  static constexpr double a_T_inv[n_quad][n_quad][2] = {{{-1.9318516525781366, -0.0}, {0.0, -0.5176380902050415}}, {{-1.9318516525781364, -0.0}, {-0.0, 0.5176380902050415}}};
   static constexpr double D[k][n_quad] = {{1.1830127018922194, 0.3169872981077807}, {-1.7320508075688772, 1.7320508075688772}};
   // N_Jl = M_J(xi_l), J = 2..k+1: Y_l = sum_J N_Jl d_J (M_1 drops out, (43)).
   static constexpr double N[k][n_quad] = {{(2.0 / 3), (2.0 / 3)}, {-0.12200846792814622, 0.45534180126147955}};

@@ -40,12 +40,24 @@ struct scheme {
     double l = 1.0;
     double m = 1.0;
   };
+  static constexpr int n_parameters = 3;
+  static constexpr std::array<const char*, n_parameters> parameter_names{"g", "l", "m"};
+  static constexpr std::array<double parameters::*, n_parameters> parameter_members{&parameters::g, &parameters::l, &parameters::m};
 
   // Quadrature gauss:3, nodes xi_l = 1/2-1/10*sqrt(15), 1/2, 1/2+1/10*sqrt(15) (closed form).
   // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),
   // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments
   // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.
   static constexpr double a[n_quad][n_quad] = {{(5.0 / 36), -0.0359766675249389, 0.009789444015308325}, {0.30026319498086457, (2.0 / 9), -0.022485417203086815}, {0.26798833376246944, 0.48042111196938336, (5.0 / 36)}};
+  // a = T diag(lambda) T^-1 (complex numbers as {re, im}; kind 0: a real eigenvalue, 1 and 2:
+  // a conjugate pair), for simplified Newton's blocks I - h lambda_j J. Computed by the
+  // generator in double (Eigen's EigenSolver): it shapes the iteration matrix only.
+  static constexpr bool a_eigen_ok = true;
+  static constexpr double a_norm = 0.8872983346207417;
+  static constexpr double a_lambda[n_quad][2] = {{0.1423427884419439, 0.1357999257081535}, {0.1423427884419439, -0.1357999257081535}, {0.21531442311611249, 0.0}};
+  static constexpr int a_lambda_kind[n_quad] = {1, 2, 0};
+  static constexpr double a_T[n_quad][n_quad][2] = {{{-0.037762493501121326, 0.08886477637865539}, {-0.037762493501121326, -0.08886477637865539}, {-0.07146455671480056, 0.0}}, {{0.28040852744897615, -0.11713460452980348}, {0.28040852744897615, 0.11713460452980348}, {-0.11770061780985261, 0.0}}, {{-0.215547841453475, -0.9229662592988113}, {-0.215547841453475, 0.9229662592988113}, {-0.990474321575646, 0.0}}};
+  static constexpr double a_T_inv[n_quad][n_quad][2] = {{{0.07863767481039019, -3.2275273677606684}, {1.6395733947251028, -0.2342454442533774}, {-0.20050858840966074, 0.2607080673418019}}, {{0.07863767481039063, 3.227527367760667}, {1.6395733947251032, 0.23424544425337746}, {-0.20050858840966068, -0.2607080673418019}}, {{-6.049321980812399, 5.078478807976635e-16}, {-1.1501704489859759, 2.42599139462708e-16}, {-0.43646978459384583, -5.3334382535712826e-18}}};
   static constexpr double D[k][n_quad] = {{0.9102448575564712, (44.0 / 81), -0.04604732669227369}, {-0.725059672371286, (88.0 / 81), 0.23123251187745889}, {(5.0 / 3), (-4.0 / 3), (5.0 / 3)}};
   // N_Jl = M_J(xi_l), J = 2..k+1: Y_l = sum_J N_Jl d_J (M_1 drops out, (43)).
   static constexpr double N[k][n_quad] = {{0.7478527517380013, (9.0 / 16), -0.2978527517380013}, {-0.2978527517380013, (9.0 / 16), 0.7478527517380013}, {0.06198591595859207, (-1.0 / 16), 0.48801408404140795}};

@@ -14,7 +14,9 @@ add_library(tfem_generator STATIC
   src/plan.cpp
   src/pipeline.cpp)
 target_include_directories(tfem_generator PUBLIC src)
-target_link_libraries(tfem_generator PUBLIC PkgConfig::GINAC)
+# Eigen and the runtime's stage_eigenstructure.hpp: the stage table's eigenstructure is
+# computed here with the runtime's own algorithm and emitted as tables.
+target_link_libraries(tfem_generator PUBLIC PkgConfig::GINAC PRIVATE tfem_runtime)
 target_compile_options(tfem_generator PRIVATE -Wall -Wextra)
 
 add_executable(tfem src/main.cpp src/build_cache.cpp)
@@ -22,6 +24,16 @@ target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TFEM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  TFEM_CMAKE_COMMAND="${CMAKE_COMMAND}"
   TFEM_SOURCE_RUNTIME_DIR="${PROJECT_SOURCE_DIR}/runtime"
-  TFEM_EIGEN_INCLUDE_DIR="${EIGEN3_INCLUDE_DIR}")
+  TFEM_EIGEN_INCLUDE_DIR="${EIGEN3_INCLUDE_DIR}"
+  TFEM_RUNNER_LIBRARY="$<TARGET_FILE:tfem_runner>"
+  TFEM_RUNNER_LINK_FLAGS="${CMAKE_EXE_LINKER_FLAGS}"
+  TFEM_BINARY_DIR_FOR_PCH="${PROJECT_BINARY_DIR}")
+# `tfem run` links every runner it compiles with the runner library.
+add_dependencies(tfem tfem_runner)
+# The runtime headers every runner includes, precompiled now for the runner's flags, so that
+# the first `tfem run` of a scheme compiles only its own code (a no-op when up to date).
+add_custom_command(TARGET tfem POST_BUILD COMMAND tfem precompile-runtime
+                   COMMENT "tfem: precompiling the runtime headers for tfem run" VERBATIM)
 target_compile_options(tfem PRIVATE -Wall -Wextra)

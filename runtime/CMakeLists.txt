@@ -1,13 +1,18 @@
-# Header-only runtime that drives a generated cG(k) scheme header, and the runner source
-# that `tfem run` compiles per scheme (runner/runner.cpp, not built here).
+# The header-only runtime (tfem/, Eigen only) that drives a generated cG(k) scheme header,
+# and the runner library: the prebuilt half of the program `tfem run` builds per scheme
+# (runner/runner_main.cpp; the per-scheme half is runner/scheme_main.cpp).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG QUIET)  # header-only; without its config the system include path serves
 
 add_library(tfem_runtime INTERFACE)
 target_include_directories(tfem_runtime INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tfem_runtime INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(tfem_runtime INTERFACE CLI11::CLI11)
-endif()
+target_link_libraries(tfem_runtime INTERFACE Eigen3::Eigen)
 target_compile_features(tfem_runtime INTERFACE cxx_std_17)
+
+add_library(tfem_runner STATIC runner/runner_main.cpp)
+target_link_libraries(tfem_runner PRIVATE tfem_runtime nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(tfem_runner PRIVATE CLI11::CLI11)
+endif()
+target_compile_options(tfem_runner PRIVATE -Wall -Wextra)

@@ -50,5 +50,5 @@ add_executable(tfem_study
 set_target_properties(tfem_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # pendulum_exact.hpp: the exact Jacobi-elliptic solution shared with the numerics tests.
 target_include_directories(tfem_study PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/numerics)
-target_link_libraries(tfem_study PRIVATE tfem_runtime Boost::headers ${study_steppers})
+target_link_libraries(tfem_study PRIVATE tfem_runtime nlohmann_json::nlohmann_json Boost::headers ${study_steppers})
 target_compile_options(tfem_study PRIVATE -Wall -Wextra)

@@ -19,6 +19,15 @@
 #ifndef TFEM_EIGEN_INCLUDE_DIR
 #define TFEM_EIGEN_INCLUDE_DIR "/usr/include/eigen3"
 #endif
+#ifndef TFEM_RUNNER_LIBRARY
+#define TFEM_RUNNER_LIBRARY "libtfem_runner.a"
+#endif
+#ifndef TFEM_BINARY_DIR_FOR_PCH
+#define TFEM_BINARY_DIR_FOR_PCH "/nonexistent"
+#endif
+#ifndef TFEM_RUNNER_LINK_FLAGS
+#define TFEM_RUNNER_LINK_FLAGS ""
+#endif
 
 namespace fs = std::filesystem;
 
@@ -37,6 +46,22 @@ std::string runtime_dir() {
   return TFEM_SOURCE_RUNTIME_DIR;
 }
 
+std::string runner_library() {
+  if (const char* e = std::getenv("TFEM_RUNNER_LIBRARY")) return e;
+  return TFEM_RUNNER_LIBRARY;
+}
+
+std::string pch_root() {
+  if (const char* e = std::getenv("TFEM_PCH_DIR")) return e;
+  // The build tree tfem came from, when it is still there and writable: one precompiled
+  // header for every cache (the tests use a cache each), built with tfem itself.
+  std::error_code ec;
+  const fs::path tree = fs::path(TFEM_BINARY_DIR_FOR_PCH) / "runtime-pch";
+  fs::create_directories(tree, ec);
+  if (!ec && access(tree.c_str(), W_OK) == 0) return tree.string();
+  return cache_dir();
+}
+
 std::string cache_dir() {
   if (const char* e = std::getenv("TFEM_CACHE_DIR")) return e;
   if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/tfem";
@@ -48,7 +73,8 @@ namespace {
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string() + " (set TFEM_RUNTIME_DIR to the runtime/ folder)");
+  if (!in) throw std::runtime_error("cannot read " + p.string() +
+                             " (set TFEM_RUNTIME_DIR to the runtime/ folder, TFEM_RUNNER_LIBRARY to libtfem_runner.a)");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -132,6 +158,41 @@ std::string host_cpu_identity(const std::string& cxx) {
   return id;
 }
 
+// The runtime headers every runner includes (runner/runner_pch.hpp), precompiled once per
+// cache for the given flags: parsing them and instantiating their common templates is about
+// half the compile of a small stepper (pendulum: 7.2 s without, 3.5 s with, measured; see
+// docs/first-run.md). Built beside a copy of the header, as GCC looks for X.gch next to X,
+// and renamed into place atomically. Returns the header to pass with -include, or an empty
+// path if the compiler could not build it (the runner then compiles without it).
+fs::path precompiled_runtime(const std::string& cxx, const std::vector<std::string>& flags,
+                             const std::string& runtime_content, const fs::path& rt, bool verbose) {
+  char key[17];
+  std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a("pch\n" + runtime_content)));
+  const fs::path dir = fs::path(pch_root()) / (std::string("runtime-pch-") + key);
+  const fs::path header = dir / "runner_pch.hpp";
+  if (fs::exists(dir / "runner_pch.hpp.gch")) return header;
+  fs::create_directories(dir);
+  if (!fs::exists(header)) {
+    const std::string tmp_header = header.string() + ".tmp." + std::to_string(getpid());
+    spit(tmp_header, slurp(rt / "runner" / "runner_pch.hpp"));
+    fs::rename(tmp_header, header);
+  }
+  if (verbose)
+    std::fprintf(stderr, "tfem: precompiling the runtime headers (once for these flags; cached in %s)\n",
+                 dir.c_str());
+  const std::string tmp = (dir / ("runner_pch.hpp.gch.tmp." + std::to_string(getpid()))).string();
+  std::vector<std::string> argv = {cxx};
+  argv.insert(argv.end(), flags.begin(), flags.end());
+  argv.insert(argv.end(), {"-x", "c++-header", header.string(), "-o", tmp});
+  std::string out;
+  if (run_capture(argv, out) != 0) {
+    fs::remove(tmp);
+    return {};
+  }
+  fs::rename(tmp, dir / "runner_pch.hpp.gch");
+  return header;
+}
+
 // TFEM_PORTABLE set to anything but "" or "0".
 bool portable_requested() {
   const char* e = std::getenv("TFEM_PORTABLE");
@@ -141,6 +202,12 @@ bool portable_requested() {
 }  // namespace
 
 compiled_runner build_runner(const std::string& header_text, const std::string& ns, bool verbose) {
+  return build_runner_impl(&header_text, ns, verbose);
+}
+
+std::string precompile_runtime(bool verbose) { return build_runner_impl(nullptr, "", verbose).executable; }
+
+compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& ns, bool verbose) {
   const fs::path rt = runtime_dir();
   const char* cxx_env = std::getenv("CXX");
   const std::string cxx = cxx_env && *cxx_env ? cxx_env : "c++";
@@ -158,24 +225,47 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
   const std::vector<std::string> optimisation =
       portable ? std::vector<std::string>{"-O2"}
                : std::vector<std::string>{"-O3", "-march=native", "-ffp-contract=off"};
-  std::vector<std::string> flags = {"-std=c++17"};
-  flags.insert(flags.end(), optimisation.begin(), optimisation.end());
-  flags.insert(flags.end(), {"-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR,
-                             "-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"});
-  std::string content = header_text;
-  // Every runtime header (sorted, so the key does not depend on directory order) and the
-  // runner: a header added to runtime/tfem/ cannot be left out of the key by accident.
+  std::vector<std::string> common = {"-std=c++17"};
+  common.insert(common.end(), optimisation.begin(), optimisation.end());
+  common.insert(common.end(), {"-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR});
+  std::vector<std::string> flags = common;
+  flags.insert(flags.end(), {"-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"});
+  // The per-scheme translation unit is the header and the stepper loop only
+  // (runner/scheme_main.cpp); the command line, CSV and JSON come from the runner library
+  // built with tfem. The link flags are those tfem was built with (a sanitized build's
+  // library needs the sanitizer runtimes).
+  const std::string library = runner_library();
+  std::vector<std::string> link = {library};
+  {
+    std::istringstream words(TFEM_RUNNER_LINK_FLAGS);
+    for (std::string w; words >> w;) link.push_back(w);
+  }
+  // Every runtime and runner source (sorted, so the key does not depend on directory
+  // order): a header added to runtime/ cannot be left out of the key by accident.
+  std::string runtime_content;
   std::vector<fs::path> sources;
-  for (const auto& entry : fs::recursive_directory_iterator(rt / "tfem"))  // also tfem/forms/
-    if (entry.is_regular_file()) sources.push_back(entry.path());
+  for (const char* sub : {"tfem", "runner"})  // also tfem/forms/
+    for (const auto& entry : fs::recursive_directory_iterator(rt / sub))
+      if (entry.is_regular_file()) sources.push_back(entry.path());
   std::sort(sources.begin(), sources.end());
-  sources.push_back(rt / "runner" / "runner.cpp");
-  for (const auto& f : sources) content += fs::relative(f, rt).string() + "\n" + slurp(f);
+  for (const auto& f : sources) runtime_content += fs::relative(f, rt).string() + "\n" + slurp(f);
+  std::string common_line = cxx;
+  for (const auto& f : common) common_line += " " + f;
+  runtime_content += common_line;
+  // -march=native means a different binary on a different CPU: the CPU is part of the key.
+  if (!portable) runtime_content += "\nhost cpu:\n" + host_cpu_identity(cxx);
   std::string cmdline = cxx;
   for (const auto& f : flags) cmdline += " " + f;
-  content += cmdline;
-  // -march=native means a different binary on a different CPU: the CPU is part of the key.
-  if (!portable) content += "\nhost cpu:\n" + host_cpu_identity(cxx);
+  for (const auto& f : link) cmdline += " " + f;
+  if (!header_text_or_null) {  // only the precompiled runtime headers (tfem precompile-runtime)
+    compiled_runner r;
+    r.executable = precompiled_runtime(cxx, common, runtime_content, rt, verbose).string();
+    return r;
+  }
+  const std::string& header_text = *header_text_or_null;
+  // The library's bytes stand for the runner code it was built from.
+  const std::string content =
+      header_text + runtime_content + "\nrunner library\n" + slurp(library) + "\n" + cmdline;
   char key[17];
   std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a(content)));
 
@@ -194,10 +284,13 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
     std::fprintf(stderr, "tfem: compiling %s with %s%s (once; cached in %s)\n", ns.c_str(), shown.c_str(),
                  portable ? " (portable: TFEM_PORTABLE is set)" : "", dir.c_str());
   }
+  const fs::path pch = precompiled_runtime(cxx, common, runtime_content, rt, verbose);
   const std::string tmp = (dir / ("runner.tmp." + std::to_string(getpid()))).string();
   std::vector<std::string> argv = {cxx};
   argv.insert(argv.end(), flags.begin(), flags.end());
-  argv.insert(argv.end(), {"-I", dir.string(), (rt / "runner/runner.cpp").string(), "-o", tmp});
+  if (!pch.empty()) argv.insert(argv.end(), {"-include", pch.string()});
+  argv.insert(argv.end(), {"-I", dir.string(), (rt / "runner/scheme_main.cpp").string(), "-o", tmp});
+  argv.insert(argv.end(), link.begin(), link.end());
   std::string out;
   const int rc = run_capture(argv, out);
   if (rc != 0) {

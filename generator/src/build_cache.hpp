@@ -12,9 +12,13 @@ struct compiled_runner {
   bool cached = false;  // true if no compilation was needed
 };
 
-// Directory with runtime/tfem/*.hpp and runtime/runner/runner.cpp: $TFEM_RUNTIME_DIR,
+// Directory with runtime/tfem/*.hpp and runtime/runner/scheme_main.cpp: $TFEM_RUNTIME_DIR,
 // else the source tree this binary was built from.
 std::string runtime_dir();
+
+// The prebuilt runner library (libtfem_runner.a) each runner links: $TFEM_RUNNER_LIBRARY,
+// else the one built with this binary.
+std::string runner_library();
 
 // Cache root: $TFEM_CACHE_DIR, else $XDG_CACHE_HOME/tfem, else ~/.cache/tfem.
 std::string cache_dir();
@@ -22,6 +26,17 @@ std::string cache_dir();
 // Compiles (or finds) the runner for a header. Throws std::runtime_error with
 // the compiler's output if the compilation fails.
 compiled_runner build_runner(const std::string& header_text, const std::string& namespace_name, bool verbose);
+
+// Builds (or finds) the precompiled runtime headers for the runner flags; returns the
+// header to -include, empty if the compiler could not precompile it.
+std::string precompile_runtime(bool verbose);
+
+// Where precompiled runtime headers live: $TFEM_PCH_DIR, else runtime-pch/ in the build
+// tree tfem was built in (if writable), else the cache.
+std::string pch_root();
+
+compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& namespace_name,
+                                  bool verbose);
 
 // 64-bit FNV-1a: a stable content hash (std::hash is not stable across builds).
 std::uint64_t fnv1a(const std::string& data, std::uint64_t seed = 14695981039346656037ull);

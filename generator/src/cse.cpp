@@ -17,8 +17,6 @@ namespace tfem {
 using GiNaC::ex;
 using GiNaC::numeric;
 
-namespace {
-
 std::string double_literal(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -31,6 +29,8 @@ std::string double_literal(double x) {
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
 }
+
+namespace {
 
 const std::map<std::string, std::string>& cxx_functions() {
   static const std::map<std::string, std::string> f = {
@@ -245,6 +245,13 @@ int cse_program::visit(const ex& e) {
         if (cv.is_negative()) cv = -cv;
         if (cv != 1) sc.coeff = cxx_literal(cv);
         sc.args = {rest};
+        // (-1) * (-x) is x itself: an identity scale would print as (x), and GiNaC gives
+        // some sums this form in some runs only (the header text then varied from run to
+        // run, and with it the runner cache's key).
+        if (sc.coeff.empty() && !sc.negative) {
+          by_ex_.emplace(e, rest);
+          return rest;
+        }
         if (sc.coeff.empty() || !sc.negative) return intern(e, sc);
         // -(c x) as a negation of the positive multiple, so that sums can absorb the sign.
         sc.negative = false;

@@ -19,6 +19,8 @@ namespace tfem {
 // rationals as exact IEEE operations ("2.0", "(1.0 / 3)"), other values as the
 // correctly rounded double in %.17g.
 std::string cxx_literal(const GiNaC::numeric& x);
+// The shortest %.*g text of x that reads back as x (with ".0" if it looks like an integer).
+std::string double_literal(double x);
 
 class cse_program {
  public:

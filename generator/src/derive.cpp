@@ -100,6 +100,11 @@ class expression_reader {
       std::string why = err.what();
       why = why.substr(0, why.find('\n'));
       if (why.rfind("GiNaC: ", 0) == 0) why = why.substr(7);
+      // GiNaC 1.8 reports every position as line 0, column 0: say nothing rather than that.
+      for (const std::string noise : {" at line 0, column 0", " at line 0 column 0"})
+        if (const auto at = why.find(noise); at != std::string::npos) why.erase(at, noise.size());
+      if (const auto star = text.find("**"); star != std::string::npos)
+        why += "; '**' at column " + std::to_string(star + 1) + ": write powers with ^ (p^2), not **";
       throw input_error(m_.file, key, "cannot parse expression '" + text + "': " + why);
     }
     check(e, key);

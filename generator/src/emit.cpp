@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
+
+#include <tfem/stage_eigenstructure.hpp>
 
 namespace tfem {
 
@@ -214,7 +217,17 @@ void header_writer::parameters() {
   out_ << "  // Model parameters, defaults from the model file.\n  struct parameters {\n";
   for (const auto& p : m_.source.parameters)
     out_ << "    double " << p.name << " = " << cxx_literal(GiNaC::numeric(p.value)) << ";\n";
-  out_ << "  };\n\n";
+  out_ << "  };\n";
+  // Names and members, so that a runner sets parameters by name (tfem run --set).
+  std::vector<std::string> names, members;
+  for (const auto& p : m_.source.parameters) {
+    names.push_back("\"" + p.name + "\"");
+    members.push_back("&parameters::" + p.name);
+  }
+  out_ << "  static constexpr int n_parameters = " << names.size() << ";\n"
+       << "  static constexpr std::array<const char*, n_parameters> parameter_names{" << join(names, ", ") << "};\n"
+       << "  static constexpr std::array<double parameters::*, n_parameters> parameter_members{" << join(members, ", ")
+       << "};\n\n";
 }
 
 // "  static constexpr double NAME[r][c] = {{...}, ...};"
@@ -301,6 +314,7 @@ void header_writer::tables() {
          << "  // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments\n"
          << "  // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.\n";
     table("a", "[n_quad][n_quad]", t.a);
+    if (with_hessian()) stage_eigen_tables(t);
     table("D", "[k][n_quad]", Drows);
     out_ << "  // N_Jl = M_J(xi_l), J = 2..k+1: Y_l = sum_J N_Jl d_J (M_1 drops out, (43)).\n";
     table("N", "[k][n_quad]", s_.N);
@@ -329,6 +343,49 @@ void header_writer::tables() {
   out_ << "\n";
 }
 
+
+// The eigenstructure of the stage table a for simplified Newton's blocks
+// (runtime/tfem/stage_eigenstructure.hpp), computed here once, in double from the
+// emitted entries of a, with the runtime's own algorithm: the runner then compiles no
+// eigensolver (it was most of the compile time of a small stepper).
+void header_writer::stage_eigen_tables(const rk_tableau& t) {
+  const Eigen::Index s = static_cast<Eigen::Index>(t.a.size());
+  Eigen::MatrixXd A(s, s);
+  for (Eigen::Index l = 0; l < s; ++l)
+    for (Eigen::Index m = 0; m < s; ++m) A(l, m) = to_double(t.a[std::size_t(l)][std::size_t(m)]);
+  Eigen::MatrixXcd T, T_inv;
+  Eigen::VectorXcd lambda;
+  Eigen::VectorXi kind;
+  const bool ok = decompose_stage_table(A, T, T_inv, lambda, kind);
+  const double a_norm = A.cwiseAbs().rowwise().sum().maxCoeff();
+  auto complex_literal = [&](std::complex<double> z) {
+    if (!ok) return std::string("{0.0, 0.0}");
+    return "{" + double_literal(z.real()) + ", " + double_literal(z.imag()) + "}";
+  };
+  auto complex_table = [&](const Eigen::MatrixXcd& M) {
+    std::vector<std::string> rows;
+    for (Eigen::Index l = 0; l < s; ++l) {
+      std::vector<std::string> row;
+      for (Eigen::Index m = 0; m < s; ++m) row.push_back(complex_literal(ok ? M(l, m) : 0.0));
+      rows.push_back("{" + join(row, ", ") + "}");
+    }
+    return "{" + join(rows, ", ") + "}";
+  };
+  std::vector<std::string> lambdas, kinds;
+  for (Eigen::Index j = 0; j < s; ++j) {
+    lambdas.push_back(complex_literal(ok ? lambda(j) : 0.0));
+    kinds.push_back(ok ? std::to_string(kind(j)) : "0");
+  }
+  out_ << "  // a = T diag(lambda) T^-1 (complex numbers as {re, im}; kind 0: a real eigenvalue, 1 and 2:\n"
+       << "  // a conjugate pair), for simplified Newton's blocks I - h lambda_j J. Computed by the\n"
+       << "  // generator in double (Eigen's EigenSolver): it shapes the iteration matrix only.\n"
+       << "  static constexpr bool a_eigen_ok = " << (ok ? "true" : "false") << ";\n"
+       << "  static constexpr double a_norm = " << double_literal(a_norm) << ";\n"
+       << "  static constexpr double a_lambda[n_quad][2] = {" << join(lambdas, ", ") << "};\n"
+       << "  static constexpr int a_lambda_kind[n_quad] = {" << join(kinds, ", ") << "};\n"
+       << "  static constexpr double a_T[n_quad][n_quad][2] = " << complex_table(T) << ";\n"
+       << "  static constexpr double a_T_inv[n_quad][n_quad][2] = " << complex_table(T_inv) << ";\n";
+}
 
 }  // namespace emit_detail
 

@@ -463,6 +463,19 @@ void header_writer::eliminated_functions() {
   out_ << "  // The constant mass matrix M ([natural] mass_matrix).\n"
        << "  static void mass_matrix([[maybe_unused]] const parameters& P, double (&Mc)[ndof][ndof]) {\n"
        << simple_function(mexprs, mt) << "  }\n\n";
+  if (constant_mass_is_diagonal()) {
+    // What the eliminated form reads of a diagonal M: n entries, not an n x n array
+    // written per evaluation.
+    std::vector<ex> dexprs;
+    std::vector<std::string> dt;
+    for (int i = 0; i < n_; ++i) {
+      dexprs.push_back(m_.M[i][i]);
+      dt.push_back("Md[" + std::to_string(i) + "]");
+    }
+    out_ << "  // The diagonal of M (M is diagonal).\n"
+         << "  static void mass_matrix_diagonal_entries([[maybe_unused]] const parameters& P, double (&Md)[ndof]) {\n"
+         << simple_function(dexprs, dt) << "  }\n\n";
+  }
   std::vector<std::string> ft;
   for (int i = 0; i < n_; ++i) ft.push_back("f[" + std::to_string(i) + "]");
   out_ << "  // dV/dq at q.\n"
@@ -504,10 +517,7 @@ void header_writer::mass_matrix_inverse() {
   std::vector<ex> exprs;
   std::vector<std::string> targets;
   // Leading principal minors; for a diagonal M the diagonal entries themselves.
-  bool diagonal = true;
-  for (unsigned i = 0; i < n; ++i)
-    for (unsigned j = 0; j < n; ++j)
-      if (i != j && !M(i, j).is_zero()) diagonal = false;
+  const bool diagonal = constant_mass_is_diagonal();
   for (unsigned r = 1; r <= n; ++r) {
     if (diagonal) {
       exprs.push_back(M(r - 1, r - 1));
@@ -553,6 +563,25 @@ void header_writer::mass_matrix_inverse() {
     for (unsigned j = 0; j < n; ++j)
       out_ << "    Mi[" << i << "][" << j << "] = " << prog.output_code(entries[i * n + j]) << ";\n";
   out_ << "    return 0;\n  }\n\n";
+  if (!diagonal) return;
+  // The same minors and entries, for the diagonal only (what the fixed-point map reads).
+  out_ << "  // The diagonal of M^-1 (M is diagonal); returns 1 if M is not positive definite.\n"
+       << "  static int mass_matrix_inverse_diagonal_entries([[maybe_unused]] const parameters& P, "
+          "double (&Mid)[ndof]) {\n"
+       << temps;
+  for (unsigned r = 0; r < n; ++r) out_ << "    " << targets[r] << " = " << prog.output_code(minors[r]) << ";\n";
+  out_ << "    if (!(" << join(conds, " && ") << ")) return 1;\n";
+  for (unsigned i = 0; i < n; ++i)
+    out_ << "    Mid[" << i << "] = " << prog.output_code(entries[i * n + i]) << ";\n";
+  out_ << "    return 0;\n  }\n\n";
+}
+
+// Whether every off-diagonal entry of the constant mass matrix is zero.
+bool header_writer::constant_mass_is_diagonal() const {
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      if (i != j && !m_.M[i][j].is_zero()) return false;
+  return true;
 }
 
 }  // namespace tfem::emit_detail

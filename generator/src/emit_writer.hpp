@@ -106,6 +106,8 @@ class header_writer {
   void natural_function(const natural_structure& st, const std::vector<hessian_entry>& pat, int what);
   void eliminated_functions();
   void mass_matrix_inverse();
+  bool constant_mass_is_diagonal() const;
+  void stage_eigen_tables(const rk_tableau& t);
 
   // emit_forms.cpp
   void shape();

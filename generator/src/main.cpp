@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +24,9 @@
 #endif
 #ifndef TFEM_BINARY_DIR
 #define TFEM_BINARY_DIR "."
+#endif
+#ifndef TFEM_CMAKE_COMMAND
+#define TFEM_CMAKE_COMMAND "cmake"
 #endif
 
 namespace {
@@ -50,6 +55,20 @@ void resolve(const model& m, scheme_choice& c, int& k, quadrature_spec& q) {
   if (!c.k && m.defaults.k && (*m.defaults.k < 1 || *m.defaults.k > max_k))
     throw std::invalid_argument(m.file + ": [scene] k: must be between 1 and " + std::to_string(max_k) + " (got " +
                                 std::to_string(*m.defaults.k) + ")");
+}
+
+// A whole number for --k (CLI11's own message for "1.5" is "Could not convert").
+int parse_degree(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || value < -1000000 || value > 1000000)
+    throw std::invalid_argument(option + ": the polynomial degree must be a whole number >= 1 (got '" + text + "')");
+  return static_cast<int>(value);
 }
 
 int fail(const std::string& msg) {
@@ -170,15 +189,20 @@ int cmd_tables(int k, bool json) {
 int main(int argc, char** argv) {
   CLI::App app{"tfem: energy-conserving cG(k) time finite element steppers from a model file"};
   app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("tfem ") + generator_version);
 
   std::string model_path;
   scheme_choice choice;
-  int k_opt = 0;
+  std::string k_text;
   std::string out_file, label;
+  // Every rule the generator knows, for the help of every subcommand.
+  const std::string quadrature_help =
+      "gauss:N (N = 1.." + std::to_string(max_gauss_points) +
+      "), midpoint, trapezoidal, exact (exact time integrals, (26)) or discrete-gradient (rule (47), k = 1)";
   auto* gen = app.add_subcommand("gen", "write the generated stepper header for a model");
   gen->add_option("model", model_path, "model file (TOML)")->required();
-  gen->add_option("--k", k_opt, "polynomial degree k >= 1 (default: [scene] k, else 1)");
-  gen->add_option("--quadrature", choice.quadrature, "gauss:N, midpoint or trapezoidal (default: [scene], else gauss:k)");
+  gen->add_option("--k", k_text, "polynomial degree k >= 1 (default: [scene] k, else 1)");
+  gen->add_option("--quadrature", choice.quadrature, quadrature_help + " (default: [scene], else gauss:k)");
   gen->add_option("-o,--output", out_file, "header file to write")->required();
   gen->add_option("--source-label", label, "how the banner names the model file (default: the path as given)");
   std::string form_text = "auto";
@@ -199,11 +223,17 @@ int main(int argc, char** argv) {
   std::string steps_file, random_steps;
   auto* run = app.add_subcommand("run", "generate, compile (cached) and run a model's scene");
   run->add_option("model", model_path, "model file (default: the double pendulum of paper section 5.2)");
-  run->add_option("--k", k_opt, "polynomial degree k >= 1");
-  run->add_option("--quadrature", choice.quadrature, "gauss:N, midpoint or trapezoidal");
+  run->add_option("--k", k_text, "polynomial degree k >= 1 (default: [scene] k, else 1)");
+  run->add_option("--quadrature", choice.quadrature, quadrature_help + " (default: [scene], else gauss:k)");
   run->add_option("--h", h, "time step");
   run->add_option("--T", T, "end time");
-  run->add_option("--out", out_dir, "output directory for trajectory.csv and summary.json (default: tfem-out)");
+  run->add_option("--out", out_dir, "output directory for trajectory.csv and summary.json (default: tfem-out/MODEL)");
+  std::vector<std::string> sets, initials;
+  run->add_option("--set", sets, "NAME=VALUE: set a model parameter for this run, no recompiling (repeatable)");
+  run->add_option("--initial", initials,
+                  "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+  std::size_t every = 1;
+  run->add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always; default 1)");
   run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
   run->add_option("--iteration", iteration_text, iteration_help)
       ->check(CLI::IsMember({"auto", "fixed-point", "simplified-newton", "newton"}));
@@ -222,13 +252,19 @@ int main(int argc, char** argv) {
   bool json = false;
   auto* tab = app.add_subcommand("tableau", "print the Runge-Kutta tableau that cG(k) with a quadrature amounts to");
   tab->add_option("--k", tk, "polynomial degree k >= 1")->required();
-  tab->add_option("--quadrature", tquad, "gauss:N, midpoint or trapezoidal")->required();
+  tab->add_option("--quadrature", tquad, "gauss:N (N = 1.." + std::to_string(max_gauss_points) +
+                                           "), midpoint or trapezoidal (rules with fixed nodes)")->required();
   tab->add_flag("--json", json, "print {\"c\": [...], \"A\": [[...]], \"b\": [...]} as doubles");
 
   int tables_k = 1;
   auto* tabs = app.add_subcommand("tables", "print Table I and the eliminated-form coefficients (Tables II-IV) for any k");
   tabs->add_option("--k", tables_k, "polynomial degree k >= 1")->required();
   tabs->add_flag("--json", json, "exact rationals as JSON strings");
+
+  // Hidden: the build runs it once (generator/CMakeLists.txt) so that the first tfem run
+  // finds the runtime headers precompiled.
+  auto* precompile = app.add_subcommand("precompile-runtime", "");
+  precompile->group("");
 
   // Studies and benchmarks are programs of their own (built with tfem, linked with the
   // generated steppers they compare); `tfem study|bench|stress ARGS` runs them.
@@ -251,11 +287,24 @@ int main(int argc, char** argv) {
     return fail(e.what());
   }
   if (gen->count("--quadrature") + run->count("--quadrature") > 0) choice.quadrature_given = true;
-  if (k_opt != 0 || (gen->count("--k") + run->count("--k")) > 0) choice.k = k_opt;
+  if (gen->count("--k") + run->count("--k") > 0) {
+    try {
+      choice.k = parse_degree("--k", k_text);
+    } catch (const std::invalid_argument& e) {
+      return fail(e.what());
+    }
+  }
 
   for (const auto& [name, sub] : tools) {
     if (!*sub) continue;
     const std::string exe = std::string(TFEM_BINARY_DIR) + "/" + name + "/tfem_" + name;
+    // The tools are not in the default build: build (or bring up to date) this one first,
+    // so that a measurement never runs a stale program.
+    std::fprintf(stderr, "tfem: building tfem_%s (the first time takes minutes)\n", name.c_str());
+    const std::string build = std::string("'") + TFEM_CMAKE_COMMAND + "' --build '" + TFEM_BINARY_DIR +
+                              "' --target tfem_" + name + " -- -j" + std::to_string(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN))) +
+                              " >&2";
+    if (std::system(build.c_str()) != 0) return fail("building tfem_" + name + " failed (" + build + ")");
     std::vector<std::string> args = {exe};
     for (const auto& a : sub->remaining()) args.push_back(a);
     std::vector<char*> cargs;
@@ -266,6 +315,12 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*precompile) {
+      const std::string header = precompile_runtime(false);
+      if (header.empty()) return fail("precompiling the runtime headers failed (the runner compiles without them)");
+      std::printf("%s\n", header.c_str());
+      return 0;
+    }
     if (*tab) return cmd_tableau(tk, tquad, json);
     if (*tabs) return cmd_tables(tables_k, json);
     const bool running = *run || app.get_subcommands().empty();
@@ -302,6 +357,9 @@ int main(int argc, char** argv) {
     const generated_scheme g = generate_named();
 
     if (*gen) {
+      const std::filesystem::path folder = std::filesystem::path(out_file).parent_path();
+      if (!folder.empty() && !std::filesystem::is_directory(folder))
+        return fail(out_file + ": cannot write the header: the folder " + folder.string() + " does not exist");
       std::ofstream out(out_file, std::ios::binary);
       out << g.header;
       out.close();
@@ -333,6 +391,9 @@ int main(int argc, char** argv) {
     if (has_T && (!(T >= 0) || !std::isfinite(T))) return fail("--T: the end time must be a finite number >= 0");
     if (has_h && has_T && T / h > 1e10) return fail("--h/--T: more than 1e10 steps requested");
     if (max_iter < 0) return fail("--max-iterations: must be >= 1");
+    if (every < 1) return fail("--every: must be >= 1");
+    // Each model its own default output folder (tfem-out/<model file name>).
+    if (run->count("--out") == 0) out_dir = "tfem-out/" + std::filesystem::path(model_path).stem().string();
     const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
     std::vector<std::string> args = {r.executable, "--h", std::to_string(0), "--T", "0", "--out", out_dir};
     char buf[40];
@@ -350,6 +411,9 @@ int main(int argc, char** argv) {
     args.insert(args.end(), {"--iteration", iteration_text});
     if (halvings != 0) args.insert(args.end(), {"--retry-halvings", std::to_string(halvings)});
     if (no_refinement) args.push_back("--no-refinement");
+    for (const auto& a : sets) args.insert(args.end(), {"--set", a});
+    for (const auto& a : initials) args.insert(args.end(), {"--initial", a});
+    if (every != 1) args.insert(args.end(), {"--every", std::to_string(every)});
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -27,6 +29,15 @@ const char* type_name(const toml::value& v) {
 // Names become C++ identifiers in generated code and GiNaC symbols, so they are
 // restricted; the reserved ones would clash with the emitter's own locals,
 // temporaries (t_0, t_1, ...) or with the function names of the expression syntax.
+std::string shortest_decimal(double x) {
+  char buf[40];
+  for (int prec = 1; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
 bool is_reserved(const std::string& s) {
   static const std::set<std::string> reserved = {
       "pi", "Pi", "I", "Euler", "Catalan", "sin", "cos", "tan", "exp", "log", "sqrt", "sinh",
@@ -70,8 +81,17 @@ class reader {
     }
   }
 
+  // An expression: a string, or a plain number (q = [1, 0]), which becomes the shortest
+  // decimal text that reads back as the same double: 0.1 is read as if written "0.1", not
+  // as the 17 digits of the binary double nearest to it.
   std::string string_at(const toml::value& v, const std::string& key) const {
-    if (!v.is_string()) fail(key, std::string("expected a string, got ") + type_name(v));
+    if (v.is_integer()) return std::to_string(v.as_integer());
+    if (v.is_floating()) {
+      const double x = v.as_floating();
+      if (!std::isfinite(x)) fail(key, "expected a finite number");
+      return shortest_decimal(x);
+    }
+    if (!v.is_string()) fail(key, std::string("expected a string or a number, got ") + type_name(v));
     std::string s = v.as_string().str;
     if (s.find_first_not_of(" \t\r\n") == std::string::npos) fail(key, "empty expression");
     return s;
@@ -93,11 +113,24 @@ class reader {
   }
 
   std::vector<std::string> string_array(const toml::value& v, const std::string& key) const {
-    if (!v.is_array()) fail(key, std::string("expected an array of strings, got ") + type_name(v));
+    if (!v.is_array()) fail(key, std::string("expected an array of expressions, got ") + type_name(v));
     std::vector<std::string> out;
     std::size_t i = 0;
     for (const auto& e : v.as_array())
       out.push_back(string_at(e, key + "[" + std::to_string(i++) + "]"));
+    return out;
+  }
+
+  // Names ([coordinates]): strings only.
+  std::vector<std::string> name_array(const toml::value& v, const std::string& key) const {
+    if (!v.is_array()) fail(key, std::string("expected an array of strings, got ") + type_name(v));
+    std::vector<std::string> out;
+    std::size_t i = 0;
+    for (const auto& e : v.as_array()) {
+      const std::string k = key + "[" + std::to_string(i++) + "]";
+      if (!e.is_string()) fail(k, std::string("expected a string, got ") + type_name(e));
+      out.push_back(string_at(e, k));
+    }
     return out;
   }
 
@@ -148,8 +181,8 @@ class reader {
     const auto* p = find(*coords, "p");
     if (!q) fail("[coordinates] q", "missing");
     if (!p) fail("[coordinates] p", "missing (H needs the conjugate momenta)");
-    m.q_names = string_array(*q, "[coordinates] q");
-    m.p_names = string_array(*p, "[coordinates] p");
+    m.q_names = name_array(*q, "[coordinates] q");
+    m.p_names = name_array(*p, "[coordinates] p");
     if (m.q_names.empty()) fail("[coordinates] q", "needs at least one coordinate");
     if (m.p_names.size() != m.q_names.size())
       fail("[coordinates] p", "has " + std::to_string(m.p_names.size()) + " names but q has " +

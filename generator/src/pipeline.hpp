@@ -14,7 +14,6 @@ namespace tfem {
 // Limits on what the generator accepts: beyond them equally spaced Lagrange
 // elements are badly conditioned and the emitted code grows without use.
 constexpr int max_k = 16;
-constexpr int max_gauss_points = 64;
 
 // Throws std::invalid_argument naming the option and the reason.
 void check_scheme_request(int k, const quadrature_spec& q);

@@ -40,11 +40,14 @@ quadrature_spec parse_quadrature(const std::string& text) {
   else if (text.rfind("gauss:", 0) == 0) {
     const std::string n = text.substr(6);
     if (n.empty() || n.size() > 4 || n.find_first_not_of("0123456789") != std::string::npos)
-      throw std::invalid_argument("'" + text + "': the number of Gauss points must be a positive integer (at most 1000)");
+      throw std::invalid_argument("'" + text + "': the number of Gauss points must be a whole number from 1 to " +
+                                  std::to_string(max_gauss_points));
     s.kind = quadrature_kind::gauss;
     s.points = std::stoi(n);
-    if (s.points < 1 || s.points > 1000)
-      throw std::invalid_argument("'" + text + "': the number of Gauss points must be between 1 and 1000");
+    if (s.points < 1)
+      throw std::invalid_argument("'" + text + "': the number of Gauss points must be a whole number from 1 to " +
+                                  std::to_string(max_gauss_points));
+    // More than max_gauss_points: check_scheme_request (pipeline.cpp) says so.
   } else {
     throw std::invalid_argument("'" + text + "': unknown quadrature; " + accepted);
   }

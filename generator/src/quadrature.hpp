@@ -10,6 +10,10 @@
 
 namespace tfem {
 
+// The most Gauss points a scheme may use (check_scheme_request): beyond it the emitted
+// code grows without use.
+constexpr int max_gauss_points = 64;
+
 enum class quadrature_kind { gauss, midpoint, trapezoidal, exact, discrete_gradient };
 
 struct quadrature_spec {

@@ -19,17 +19,20 @@
 #include <tfem/square_matrix.hpp>
 #include <cfloat>
 #include <cmath>
+#include <complex>
 #include <utility>
 
 namespace tfem {
 
-template <int N>
+// Scalar: double, or std::complex<double> for the complex blocks of simplified Newton
+// (the pivot is then the largest modulus).
+template <int N, class Scalar = double>
 class fixed_size_lu {
   static_assert(N >= 1, "at least one unknown");
 
  public:
-  using matrix_type = square_matrix<double, N>;  // dynamic storage above Eigen's stack limit
-  using vector_type = Eigen::Matrix<double, N, 1>;
+  using matrix_type = square_matrix<Scalar, N>;  // dynamic storage above Eigen's stack limit
+  using vector_type = Eigen::Matrix<Scalar, N, 1>;
 
   // Factorises P K = L U. Returns false (and leaves the factors unusable) if a pivot, the
   // largest remaining entry of its column, is zero or not finite: K is singular to working
@@ -77,9 +80,9 @@ class fixed_size_lu {
   // up. False if it is zero or not finite.
   bool choose_pivot(int j) {
     int pivot_row = j;
-    double largest = std::fabs(lu_(j, j));
+    double largest = std::abs(lu_(j, j));
     for (int i = j + 1; i < N; ++i) {
-      const double a = std::fabs(lu_(i, j));
+      const double a = std::abs(lu_(i, j));
       if (a > largest) largest = a, pivot_row = i;
     }
     row_of_pivot_[j] = pivot_row;
@@ -140,7 +143,7 @@ class fixed_size_lu {
   // Not zeroed: compute() overwrites it, and a step that never factorises (the fixed point)
   // would otherwise pay for clearing N^2 doubles (a third of a fixed-point step of the
   // outer solar system, measured with callgrind).
-  matrix_type lu_ = make_square_matrix<double, N>();
+  matrix_type lu_ = make_square_matrix<Scalar, N>();
   int row_of_pivot_[N] = {};
 };
 

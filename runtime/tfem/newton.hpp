@@ -85,9 +85,14 @@ inline bool reached_roundoff(double inc, double previous, double before, double 
 inline double roundoff_floor(double xn) { return 4.0 * DBL_EPSILON * xn; }
 // Whether the mean contraction factor (inc / first)^(1 / (m - 1)) after m >= 4 updates
 // exceeds max_contraction (1: never): the automatic iteration's signal to switch.
+// Tested as inc / first > max_contraction^(m - 1) (the same test: both sides are monotone),
+// with the power by multiplication: std::pow here was 12% of a pendulum fixed-point step
+// (docs/bench/profile_work_precision.md).
 inline bool contracts_too_slowly(double inc, double first, int m, double max_contraction) {
   if (max_contraction >= 1.0 || m < 4 || !(first > 0)) return false;
-  return std::pow(inc / first, 1.0 / double(m - 1)) > max_contraction;
+  double bound = max_contraction;
+  for (int i = 2; i < m; ++i) bound *= max_contraction;
+  return inc > bound * first;
 }
 }  // namespace detail
 

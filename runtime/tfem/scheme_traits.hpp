@@ -48,6 +48,18 @@ struct declares_unknowns : std::false_type {};
 template <class S>
 struct declares_unknowns<S, std::void_t<decltype(S::unknowns)>> : std::true_type {};
 
+// Whether the scheme's constant mass matrix is diagonal (eliminated form; headers without
+// the flag: dense).
+template <class S, class = void>
+struct has_mass_matrix_diagonal_flag : std::false_type {};
+template <class S>
+struct has_mass_matrix_diagonal_flag<S, std::void_t<decltype(S::mass_matrix_diagonal)>> : std::true_type {};
+template <class S>
+constexpr bool mass_matrix_is_diagonal() {
+  if constexpr (has_mass_matrix_diagonal_flag<S>::value) return S::mass_matrix_diagonal;
+  else return false;
+}
+
 // The Runge-Kutta form (A.1)-(A.3): unknowns Y_l = z(xi_l) - z_1 and the table a of the
 // stage equations Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m).
 template <class S>

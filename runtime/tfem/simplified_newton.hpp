@@ -12,11 +12,14 @@
 // once, is reused for the step (its size is that of the unknowns; for k = 1 it is n).
 #pragma once
 #include <Eigen/Dense>
+#include <array>
+#include <type_traits>
 #include <cfloat>
 #include <cmath>
 #include <complex>
 #include <tfem/fixed_size_lu.hpp>
 #include <tfem/newton.hpp>
+#include <tfem/stage_eigenstructure.hpp>
 
 namespace tfem {
 
@@ -26,62 +29,6 @@ inline bool residual_accepted(double rn, double xn, double state_norm, double kn
   return rn <= kn * (o.residual_tol * xn + 64.0 * DBL_EPSILON * (xn + state_norm));
 }
 }  // namespace detail
-
-// The eigenstructure of a stage table a (s x s), computed once per scheme in double: it
-// only shapes the iteration matrix, never the solution (the residual is exact), so its
-// rounding costs at most a slightly slower contraction.
-template <int S>
-struct stage_eigenstructure {
-  using cmatrix = Eigen::Matrix<std::complex<double>, S, S>;
-  cmatrix T, T_inv;  // a = T diag(lambda) T^-1, conjugate pairs with conjugate columns
-  std::complex<double> lambda[S];
-  // 0: real eigenvalue (one real block), 1: first of a conjugate pair (one complex block),
-  // 2: its partner (no block: its solution is the conjugate of the leader's).
-  int kind[S];
-  double a_norm = 0.0;  // ||a||_inf, for the residual floor
-  bool ok = false;
-
-  template <class Table>
-  explicit stage_eigenstructure(const Table& a) {
-    Eigen::Matrix<double, S, S> A;
-    for (int l = 0; l < S; ++l)
-      for (int m = 0; m < S; ++m) A(l, m) = a[l][m];
-    a_norm = A.cwiseAbs().rowwise().sum().maxCoeff();
-    Eigen::EigenSolver<Eigen::Matrix<double, S, S>> es(A);
-    if (es.info() != Eigen::Success) return;
-    const auto values = es.eigenvalues();
-    const auto vectors = es.eigenvectors();
-    bool used[S] = {};
-    for (int j = 0; j < S; ++j) {
-      if (used[j]) continue;
-      used[j] = true;
-      lambda[j] = values(j);
-      const double scale = std::abs(values(j));
-      if (std::fabs(values(j).imag()) <= 1e-12 * scale) {
-        kind[j] = 0;
-        lambda[j] = values(j).real();
-        T.col(j) = vectors.col(j).real().template cast<std::complex<double>>();
-        continue;
-      }
-      // Find the conjugate partner and give it exactly the conjugate column.
-      int partner = -1;
-      for (int m = j + 1; m < S && partner < 0; ++m)
-        if (!used[m] && std::abs(values(m) - std::conj(values(j))) <= 1e-10 * scale) partner = m;
-      if (partner < 0) return;
-      used[partner] = true;
-      const bool leader_first = values(j).imag() > 0;
-      const int lead = leader_first ? j : partner, other = leader_first ? partner : j;
-      lambda[lead] = values(lead);
-      lambda[other] = std::conj(values(lead));
-      T.col(lead) = vectors.col(lead);
-      T.col(other) = vectors.col(lead).conjugate();
-      kind[lead] = 1;
-      kind[other] = 2;
-    }
-    T_inv = T.inverse();
-    ok = T_inv.allFinite();
-  }
-};
 
 // Simplified Newton in the stage form (see the top of this file).
 template <class Scheme>
@@ -97,8 +44,28 @@ class stage_simplified_newton {
   using cmatrix = square_matrix<std::complex<double>, n>;
   using cvector = Eigen::Matrix<std::complex<double>, n, 1>;
 
+  // Whether a has complex eigenvalues (known at compile time from the generator's tables;
+  // a one-stage table never has them). Without, no complex arithmetic is compiled.
+  static constexpr bool has_complex_blocks = [] {
+    if constexpr (has_stage_eigen_tables<Scheme>::value) {
+      for (int j = 0; j < s; ++j)
+        if (Scheme::a_lambda_kind[j] != 0) return true;
+      return false;
+    } else {
+      return s > 1;
+    }
+  }();
+
+  // From the generator's tables when the header has them (no eigensolver to compile),
+  // else computed here once.
   static const stage_eigenstructure<s>& eigen() {
-    static const stage_eigenstructure<s> table(Scheme::a);
+    static const stage_eigenstructure<s> table = [] {
+      if constexpr (has_stage_eigen_tables<Scheme>::value)
+        return stage_eigenstructure<s>::from_tables(Scheme::a_eigen_ok, Scheme::a_norm, Scheme::a_lambda,
+                                                    Scheme::a_lambda_kind, Scheme::a_T, Scheme::a_T_inv);
+      else
+        return stage_eigenstructure<s>::from_table(Scheme::a);
+    }();
     return table;
   }
 
@@ -124,9 +91,10 @@ class stage_simplified_newton {
         const rmatrix Mj = rmatrix::Identity(n, n) - (h * E.lambda[j].real()) * J_;
         if (!real_lu_[j].compute(Mj)) return newton_status::singular_tangent;
       } else if (E.kind[j] == 1) {
-        const cmatrix Mj = cmatrix::Identity(n, n) - (h * E.lambda[j]) * J_.template cast<std::complex<double>>();
-        complex_lu_[j].compute(Mj);
-        if (!(std::abs(complex_lu_[j].determinant()) > 0)) return newton_status::singular_tangent;
+        if constexpr (has_complex_blocks) {
+          const cmatrix Mj = cmatrix::Identity(n, n) - (h * E.lambda[j]) * J_.template cast<std::complex<double>>();
+          if (!complex_lu_[j].compute(Mj)) return newton_status::singular_tangent;
+        }
       }
     }
     return newton_status::converged;
@@ -159,7 +127,7 @@ class stage_simplified_newton {
           Eigen::Matrix<double, n, 1> w = Rm * E.T_inv.row(j).real().transpose();
           const Eigen::Matrix<double, n, 1> dw = real_lu_[j].solve(w);
           for (int l = 0; l < s; ++l) dY.col(l) += E.T(l, j).real() * dw;
-        } else {
+        } else if constexpr (has_complex_blocks) {
           const cvector w = Rm.template cast<std::complex<double>>() * E.T_inv.row(j).transpose();
           const cvector dw = complex_lu_[j].solve(w);
           for (int l = 0; l < s; ++l) dY.col(l) += 2.0 * (E.T(l, j) * dw).real();
@@ -198,7 +166,11 @@ class stage_simplified_newton {
   rmatrix J_ = rmatrix::Zero(n, n);
   double tangent_norm_ = 1.0;
   fixed_size_lu<n> real_lu_[s];
-  Eigen::PartialPivLU<cmatrix> complex_lu_[s];
+  // The unrolled LU for the complex blocks too: Eigen's PartialPivLU runs (and compiles) its
+  // dynamic-size blocked kernel even for fixed sizes.
+  struct no_complex_blocks {};
+  std::conditional_t<has_complex_blocks, std::array<fixed_size_lu<n, std::complex<double>>, s>, no_complex_blocks>
+      complex_lu_;
 };
 
 // Simplified Newton with the exact tangent frozen at the predictor: one tangent evaluation

@@ -4,3 +4,9 @@
 add_executable(test_cli test_cli.cpp)
 tfem_add_end_to_end_test(test_cli)
 gtest_discover_tests(test_cli PROPERTIES TIMEOUT 600)
+
+# Run-time inputs and summaries (--set, --initial, --every, warnings): one compile, then
+# runs of the cached stepper.
+add_executable(test_run_inputs test_run_inputs.cpp)
+tfem_add_end_to_end_test(test_run_inputs)
+gtest_discover_tests(test_run_inputs PROPERTIES TIMEOUT 600)

@@ -74,6 +74,32 @@ TEST(Model, BadInputNamesFileKeyAndReason) {
   expect_error(replace(good, "k = 3", "k = 3\nm2 = inf"), {"[parameters] m2", "finite"});
 }
 
+// Numbers stand for expressions: q = [1, 0] reads as q = ["1", "0"], 0.1 as "0.1".
+TEST(Model, NumbersAreAcceptedWhereExpressionsAre) {
+  const auto m = tfem::read_model_string(replace(replace(good, "q = [\"1\"]", "q = [1.25]"), "p = [\"0\"]", "p = [0.1]"),
+                                         "numbers.toml");
+  EXPECT_EQ(m.initial_q, std::vector<std::string>{"1.25"});
+  EXPECT_EQ(m.initial_p, std::vector<std::string>{"0.1"});
+  const auto i = tfem::read_model_string(replace(good, "q = [\"1\"]", "q = [-3]"), "integer.toml");
+  EXPECT_EQ(i.initial_q, std::vector<std::string>{"-3"});
+  EXPECT_NO_THROW(tfem::derive(m));
+  // Names stay strings.
+  expect_error(replace(good, "q = [\"q\"]", "q = [1]"), {"[coordinates] q[0]", "expected a string, got an integer"});
+}
+
+// GiNaC's parser reports every error at "line 0, column 0"; the message gives the column of
+// a ** and says to write ^ instead.
+TEST(Model, PowerWrittenAsDoubleStarGetsAHint) {
+  expect_error(replace(good, "k*q^2/2", "k*q**2/2"),
+               {"hamiltonian", "cannot parse", "'**' at column 16", "write powers with ^"});
+  try {
+    tfem::derive(tfem::read_model_string(replace(good, "k*q^2/2", "k*q^^2"), "bad.toml"));
+    ADD_FAILURE();
+  } catch (const tfem::input_error& e) {
+    EXPECT_EQ(std::string(e.what()).find("line 0, column 0"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Model, MissingFileIsAnError) {
   EXPECT_THROW(tfem::read_model_file("/nonexistent/model.toml"), tfem::input_error);
 }

@@ -14,9 +14,10 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(test_runtime)
 
-# The runner built for the same scheme, as `tfem run` would: a smoke test of run_main.
-add_executable(tfem_runner_mock ${CMAKE_CURRENT_SOURCE_DIR}/../../runtime/runner/runner.cpp)
-target_link_libraries(tfem_runner_mock PRIVATE tfem_runtime)
+# The runner built for the same scheme, as `tfem run` would: a smoke test of the runner
+# library with a scheme translation unit.
+add_executable(tfem_runner_mock ${PROJECT_SOURCE_DIR}/runtime/runner/scheme_main.cpp)
+target_link_libraries(tfem_runner_mock PRIVATE tfem_runtime tfem_runner)
 target_compile_definitions(tfem_runner_mock PRIVATE
   TFEM_SCHEME_HEADER="${TFEM_MOCK_SCHEME_HEADER}"
   TFEM_SCHEME=tfem_generated::pendulum_k1_midpoint::scheme)

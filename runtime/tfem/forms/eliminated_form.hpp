@@ -5,13 +5,13 @@
 //   p_J - p_1 = (1/h) M sum_L G_JL Dq_L + g1_J p_1                           (momentum updates)
 // with q(xi_l) = q_1 + sum_J N_Jl Dq_J. The scheme supplies n_quad, the tables E[k][k],
 // Einv[k][k] (E^-1, exact rationals rounded once), e[k], G[k][k], g1[k], W[k][n_quad],
-// N[k][n_quad], and the kernels mass_matrix, mass_matrix_inverse, force and
+// N[k][n_quad], and the kernels mass_matrix, mass_matrix_inverse (or, for a diagonal M,
+// mass_matrix_diagonal_entries and mass_matrix_inverse_diagonal_entries), force and
 // force_jacobian (with n_force_jacobian, force_jacobian_pattern); unknowns and residual
 // are laid out as x[(J-2) * ndof + i].
 #pragma once
 
-#include <type_traits>
-
+#include "../scheme_traits.hpp"
 #include "inline.hpp"
 
 namespace tfem::forms {
@@ -26,46 +26,46 @@ inline void eliminated_stage_value(int l, const double* z1, const double* x, dou
   }
 }
 
-// Whether the scheme's constant mass matrix is diagonal (headers of older generators do not
-// say: dense).
-template <class S, class = void>
-struct has_mass_matrix_diagonal_flag : std::false_type {};
-template <class S>
-struct has_mass_matrix_diagonal_flag<S, std::void_t<decltype(S::mass_matrix_diagonal)>> : std::true_type {};
-template <class S>
-constexpr bool mass_matrix_is_diagonal() {
-  if constexpr (has_mass_matrix_diagonal_flag<S>::value)
-    return S::mass_matrix_diagonal;
-  else
-    return false;
-}
-
-// out = M v for the scheme's constant M (n x n, as mass_matrix or mass_matrix_inverse write
-// it). For a diagonal M only its diagonal is read: the same doubles as the dense product,
-// whose other terms are exact zeros, without its n^2 multiplications, and the compiler
-// drops the stores of the zero entries (N-body: 18 instead of 324 per product).
-template <class S>
-inline void constant_mass_product(const double (&M)[S::ndof][S::ndof], const double* v, double* out) {
-  constexpr int n = S::ndof;
-  if constexpr (mass_matrix_is_diagonal<S>()) {
-    for (int i = 0; i < n; ++i) out[i] = M[i][i] * v[i];
-  } else {
+// The scheme's constant M (or M^-1) as the eliminated form applies it. A diagonal M
+// (mass_matrix_is_diagonal) is held by its diagonal (mass_matrix_diagonal_entries): a
+// product costs n multiplications and no n x n array is written per evaluation (the FPU
+// chain with 64 masses wrote 16384 doubles of M^-1 per fixed-point sweep). The products
+// give the same doubles as the dense ones, whose other terms are exact zeros.
+template <class S, bool diagonal = mass_matrix_is_diagonal<S>()>
+struct constant_mass {
+  static constexpr int n = S::ndof;
+  double m[n][n];
+  void load(const typename S::parameters& P) { S::mass_matrix(P, m); }
+  int load_inverse(const typename S::parameters& P) { return S::mass_matrix_inverse(P, m); }
+  double operator()(int i, int j) const { return m[i][j]; }
+  void apply(const double* v, double* out) const {
     for (int i = 0; i < n; ++i) {
       double s = 0.0;
-      for (int j = 0; j < n; ++j) s += M[i][j] * v[j];
+      for (int j = 0; j < n; ++j) s += m[i][j] * v[j];
       out[i] = s;
     }
   }
-}
+};
+template <class S>
+struct constant_mass<S, true> {
+  static constexpr int n = S::ndof;
+  double d[n];
+  void load(const typename S::parameters& P) { S::mass_matrix_diagonal_entries(P, d); }
+  int load_inverse(const typename S::parameters& P) { return S::mass_matrix_inverse_diagonal_entries(P, d); }
+  double operator()(int i, int j) const { return i == j ? d[i] : 0.0; }
+  void apply(const double* v, double* out) const {
+    for (int i = 0; i < n; ++i) out[i] = d[i] * v[i];
+  }
+};
 
 // R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1: the linear part (R1 + K1 q^ of Tables II-IV).
 template <class S>
 inline void eliminated_residual_start(const typename S::parameters& P, const double* z1, const double* x, double h,
-                                      double* R, double (&Mc)[S::ndof][S::ndof]) {
+                                      double* R, constant_mass<S>& Mc) {
   constexpr int n = S::ndof;
-  S::mass_matrix(P, Mc);
+  Mc.load(P);
   double Mx[S::k][n];  // M Dq_J
-  for (int J = 0; J < S::k; ++J) constant_mass_product<S>(Mc, x + J * n, Mx[J]);
+  for (int J = 0; J < S::k; ++J) Mc.apply(x + J * n, Mx[J]);
   for (int I = 0; I < S::k; ++I)
     for (int i = 0; i < n; ++i) {
       double s = 0.0;
@@ -79,7 +79,7 @@ template <class S>
 inline int eliminated_residual(const typename S::parameters& P, const double* z1, const double* x, double h,
                                double* R) {
   constexpr int n = S::ndof;
-  double Mc[n][n];
+  constant_mass<S> Mc;
   eliminated_residual_start<S>(P, z1, x, h, R, Mc);
   for (int l = 0; l < S::n_quad; ++l) {
     double ql[n], f[n];
@@ -99,8 +99,8 @@ template <class S>
 inline int eliminated_fixed_point_map(const typename S::parameters& P, const double* z1, const double* x, double h,
                                       double* phi) {
   constexpr int n = S::ndof;
-  double Mi[n][n];
-  if (const int fault = S::mass_matrix_inverse(P, Mi)) return fault;
+  constant_mass<S> Mi;
+  if (const int fault = Mi.load_inverse(P)) return fault;
   double b[S::k][n];
   for (int I = 0; I < S::k; ++I)
     for (int i = 0; i < n; ++i) b[I][i] = S::e[I] * z1[n + i];
@@ -112,7 +112,7 @@ inline int eliminated_fixed_point_map(const typename S::parameters& P, const dou
       for (int i = 0; i < n; ++i) b[I][i] += h * S::W[I][l] * f[i];
   }
   double mb[S::k][n];  // M^-1 b_J
-  for (int J = 0; J < S::k; ++J) constant_mass_product<S>(Mi, b[J], mb[J]);
+  for (int J = 0; J < S::k; ++J) Mi.apply(b[J], mb[J]);
   for (int I = 0; I < S::k; ++I)
     for (int i = 0; i < n; ++i) {
       double s = 0.0;
@@ -128,12 +128,12 @@ template <class S>
 inline int eliminated_residual_tangent(const typename S::parameters& P, const double* z1, const double* x,
                                        double h, double* R, double* K) {
   constexpr int n = S::ndof, nu = S::n_unknowns;
-  double Mc[n][n];
+  constant_mass<S> Mc;
   eliminated_residual_start<S>(P, z1, x, h, R, Mc);
   for (int I = 0; I < S::k; ++I)
     for (int J = 0; J < S::k; ++J)
       for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) K[(J * n + j) * nu + I * n + i] = S::E[I][J] * Mc[i][j] / h;
+        for (int j = 0; j < n; ++j) K[(J * n + j) * nu + I * n + i] = S::E[I][J] * Mc(i, j) / h;
   for (int l = 0; l < S::n_quad; ++l) {
     double ql[n], f[n], hv[S::n_force_jacobian > 0 ? S::n_force_jacobian : 1];
     eliminated_stage_value<S>(l, z1, x, ql);
@@ -155,10 +155,10 @@ template <class S>
 inline int eliminated_nodes_from_unknowns(const typename S::parameters& P, const double* z1, const double* x,
                                           double h, double* dz) {
   constexpr int n = S::ndof, ns = S::n_state;
-  double Mc[n][n];
-  S::mass_matrix(P, Mc);
+  constant_mass<S> Mc;
+  Mc.load(P);
   double Mx[S::k][n];
-  for (int L = 0; L < S::k; ++L) constant_mass_product<S>(Mc, x + L * n, Mx[L]);
+  for (int L = 0; L < S::k; ++L) Mc.apply(x + L * n, Mx[L]);
   for (int J = 0; J < S::k; ++J)
     for (int i = 0; i < n; ++i) {
       double s = 0.0;

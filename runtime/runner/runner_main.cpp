@@ -1,7 +1,8 @@
-// The main() of the program that `tfem run` compiles for one generated scheme:
-// integrates from the model's initial state and writes trajectory.csv and summary.json
-// (the output contract of spec/model-format.md).
-#pragma once
+// The prebuilt half of the program `tfem run` builds per scheme (scheme_runner.hpp):
+// parses the runner's command line, builds the step sequence, runs the compiled scheme,
+// and writes trajectory.csv and summary.json (the output contract of
+// spec/model-format.md). Compiled once with tfem into the runner library, so a new scheme
+// costs only the compile of its header and stepper loop (scheme_main.cpp).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <charconv>
@@ -14,6 +15,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
@@ -22,13 +24,12 @@
 #include <utility>
 #include <vector>
 #include <unistd.h>  // isatty
-#include <tfem/cg_stepper.hpp>
-#include <tfem/integrate.hpp>
-#include <tfem/observers.hpp>
 
-namespace tfem {
+#include "scheme_runner.hpp"
 
-namespace detail {
+namespace tfem::runner {
+
+namespace {
 // A progress bar on stderr that appears only once a run has lasted more than a second.
 // The clock is read every 1024 nodes, so short runs pay nothing; the bar is redrawn in
 // place at most 5 times a second on a terminal, and written as a plain line every 10 s
@@ -201,18 +202,129 @@ inline std::vector<double> random_nodes(const random_steps_spec& spec, double t0
   }
   return std::move(builder.nodes());
 }
-}  // namespace detail
+}  // namespace
 
-template <class Scheme>
-int run_main(int argc, char** argv) {
+namespace {
+
+std::string text_g(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", x);
+  return buffer;
+}
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s.empty() ? "none" : s;
+}
+
+// NAME=VALUE pairs from --set (one per option) or --initial (comma-separated, option
+// repeatable), checked against the names the scheme knows; `what` names them in errors.
+std::vector<std::pair<std::size_t, double>> parse_assignments(const std::vector<std::string>& items,
+                                                              const std::vector<std::string>& names,
+                                                              const std::string& option, const std::string& what) {
+  std::vector<std::pair<std::size_t, double>> out;
+  std::vector<bool> seen(names.size(), false);
+  for (const auto& item : items) {
+    std::size_t start = 0;
+    while (start <= item.size()) {
+      const auto comma = option == "--set" ? std::string::npos : item.find(',', start);
+      const std::string part = item.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      start = comma == std::string::npos ? item.size() + 1 : comma + 1;
+      const auto eq = part.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw std::runtime_error(option + ": expected NAME=VALUE, got '" + part + "'");
+      const std::string name = part.substr(0, eq), value_text = part.substr(eq + 1);
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end())
+        throw std::runtime_error(option + ": '" + name + "' is not one of the model's " + what + " (" +
+                                 join_names(names) + ")");
+      double value = NAN;
+      if (!parse_double(value_text, value) || !std::isfinite(value))
+        throw std::runtime_error(option + " " + name + ": expected a finite number, got '" + value_text + "'");
+      const auto index = static_cast<std::size_t>(it - names.begin());
+      if (seen[index]) throw std::runtime_error(option + ": " + name + " is given twice");
+      seen[index] = true;
+      out.emplace_back(index, value);
+    }
+  }
+  return out;
+}
+
+// trajectory.csv: header t,<state names>,H,<invariant names>; every `every`-th node and
+// the last one, every number as %.17g (round-trips a double). Each row is complete before
+// the next node, so a run that stops early leaves a valid file.
+class csv_sink final : public node_sink {
+ public:
+  csv_sink(const std::string& path, const scheme_description& d, std::size_t every, progress_bar& progress)
+      : file_(std::fopen(path.c_str(), "w")), every_(every), progress_(progress),
+        n_state_(d.state_names.size()), n_invariants_(d.invariant_names.size()), last_(n_state_ + n_invariants_ + 2) {
+    if (!file_) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
+    std::fputs("t", file_.get());
+    for (const auto& name : d.state_names) std::fprintf(file_.get(), ",%s", name.c_str());
+    std::fputs(",H", file_.get());
+    for (const auto& name : d.invariant_names) std::fprintf(file_.get(), ",%s", name.c_str());
+    std::fputc('\n', file_.get());
+  }
+
+  void operator()(double t, const double* z, double H, const double* invariants) override {
+    progress_(t);
+    last_[0] = t;
+    std::copy(z, z + n_state_, last_.begin() + 1);
+    last_[n_state_ + 1] = H;
+    std::copy(invariants, invariants + n_invariants_, last_.begin() + std::ptrdiff_t(n_state_ + 2));
+    pending_ = nodes_++ % every_ != 0;
+    if (!pending_) write_last();
+  }
+  // Writes the last node if --every skipped it, and flushes; false if a write failed.
+  bool finish() {
+    if (pending_) write_last();
+    pending_ = false;
+    std::fflush(file_.get());
+    return !std::ferror(file_.get());
+  }
+  std::size_t rows() const { return rows_; }
+
+ private:
+  void write_last() {
+    std::fprintf(file_.get(), "%.17g", last_[0]);
+    for (std::size_t i = 1; i < last_.size(); ++i) std::fprintf(file_.get(), ",%.17g", last_[i]);
+    std::fputc('\n', file_.get());
+    ++rows_;
+  }
+  struct closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::unique_ptr<std::FILE, closer> file_;
+  std::size_t every_;
+  progress_bar& progress_;
+  std::size_t n_state_, n_invariants_;
+  std::vector<double> last_;
+  std::size_t nodes_ = 0, rows_ = 0;
+  bool pending_ = false;
+};
+
+// Below this |H0| the energy error is reported in absolute terms only: a relative error
+// against an H0 that is zero up to rounding says nothing (the pendulum released from the
+// horizontal has H0 = -m g l cos(pi/2), about 6e-16), and no warning can judge it.
+constexpr double tiny_energy = 1e-12;
+// A relative energy error above this is not a discretisation error worth keeping: the step
+// is too large for the dynamics. It gets a warning (the run still converged: status ok).
+constexpr double energy_warning_level = 1e-2;
+
+}  // namespace
+
+int main(int argc, char** argv, const scheme_runner& scheme) {
+  const scheme_description& d = scheme.describe();
   double h = NAN, T = NAN, t0 = 0.0;
   std::string out = ".";
   newton_options options;
   bool quiet = false;
   std::string steps_file, random_steps;
+  std::vector<std::string> sets, initials;
+  std::size_t every = 1;
 
-  CLI::App app{std::string("tfem runner: ") + Scheme::model_name + ", cG(" + std::to_string(Scheme::k) +
-               "), " + Scheme::quadrature_name};
+  CLI::App app{"tfem runner: " + d.model_name + ", cG(" + std::to_string(d.k) + "), " + d.quadrature_name};
   auto* h_option = app.add_option("--h", h, "time step (required unless --steps or --random-steps)");
   auto* T_option = app.add_option("--T", T, "end time (required, except with --steps)");
   auto* steps_option =
@@ -233,6 +345,11 @@ int run_main(int argc, char** argv) {
   app.add_option("--retry-halvings", retry.max_halvings,
                  "retry a failed element as two halves, up to N times nested (default 0: a failure is an error)")
       ->capture_default_str();
+  app.add_option("--set", sets, "NAME=VALUE: a parameter of the model (repeatable; default: the model file's)");
+  app.add_option("--initial", initials,
+                 "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+  app.add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always)")
+      ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary or progress output");
   bool no_refinement = false;
   app.add_flag("--no-refinement", no_refinement,
@@ -243,8 +360,7 @@ int run_main(int argc, char** argv) {
     app.parse(argc, argv);
     from_file = steps_option->count() > 0;
     from_random = random_option->count() > 0;
-    // Without --steps or --random-steps, --h and --T are required, with the same messages
-    // as when they were plain required options.
+    // Without --steps or --random-steps, --h and --T are required.
     if (!from_file && !from_random) {
       if (h_option->count() == 0) throw CLI::RequiredError("--h");
       if (T_option->count() == 0) throw CLI::RequiredError("--T");
@@ -257,11 +373,6 @@ int run_main(int argc, char** argv) {
     std::fprintf(stderr, "tfem: error: %s\n", message.c_str());
     return 2;
   };
-  auto text = [](double x) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%g", x);
-    return std::string(buffer);
-  };
   const bool variable = from_file || from_random;
   if (from_file && from_random) return error("--steps and --random-steps are mutually exclusive");
   if (variable && h_option->count() > 0)
@@ -269,32 +380,46 @@ int run_main(int argc, char** argv) {
   if (from_file && T_option->count() > 0)
     return error("--T is not allowed with --steps: the end time is --t0 plus the sum of the step sizes");
   if (from_random && T_option->count() == 0) return error("--random-steps requires --T");
-  if (!variable && !(std::isfinite(h) && h > 0)) return error("--h must be a positive finite number, got " + text(h));
-  if (!std::isfinite(t0)) return error("--t0 must be finite, got " + text(t0));
+  if (!variable && !(std::isfinite(h) && h > 0)) return error("--h must be a positive finite number, got " + text_g(h));
+  if (!std::isfinite(t0)) return error("--t0 must be finite, got " + text_g(t0));
   if (!from_file) {
-    if (!(std::isfinite(T) && T >= 0)) return error("--T must be a finite number >= 0, got " + text(T));
+    if (!(std::isfinite(T) && T >= 0)) return error("--T must be a finite number >= 0, got " + text_g(T));
     if (T < t0) return error("--T (end time) must not be before --t0");
   }
   if (options.max_iterations < 1) return error("--max-iterations must be at least 1");
   if (options.max_sweeps < 1) return error("--max-sweeps must be at least 1");
+  if (every < 1) return error("--every must be at least 1");
   if (!parse_iteration(iteration_name.c_str(), options.iteration))
     return error("--iteration: expected fixed-point, simplified-newton, newton or auto, got '" + iteration_name + "'");
-  if (!cg_stepper<Scheme>::supports(options.iteration))
+  if (!scheme.supports(options.iteration))
     return error(std::string("--iteration ") + iteration_name +
                  ": not available in this stepper (its header was generated without what it needs; "
                  "regenerate with --iteration " + iteration_name + " or auto)");
   if (retry.max_halvings < 0 || retry.max_halvings > 30) return error("--retry-halvings must be between 0 and 30");
+
+  run_request request;
+  try {
+    request.parameters = d.parameter_defaults;
+    for (const auto& [i, v] : parse_assignments(sets, d.parameter_names, "--set", "parameters")) request.parameters[i] = v;
+    if (!initials.empty()) {
+      request.initial_state = scheme.initial_state(request.parameters);
+      for (const auto& [i, v] : parse_assignments(initials, d.state_names, "--initial", "state variables"))
+        request.initial_state[i] = v;
+    }
+  } catch (const std::exception& e) {
+    return error(e.what());
+  }
 
   // The step sequence: nodes t_0 .. t_N for integrate_times with --steps / --random-steps,
   // else uniform steps h (integrate_const). h_min and h_max are the step sizes actually
   // passed to the stepper; with variable steps, the reported h is the mean (T - t0) / N.
   std::vector<double> nodes;
   double h_min = h, h_max = h;
+  std::string last_step_rule;  // uniform steps whose count is not (T - t0) / h: how the last one ends
   const char* steps_source = from_file ? "file" : from_random ? "random" : "uniform";
   try {
     if (variable) {
-      nodes = from_file ? detail::nodes_from_file(steps_file, t0)
-                        : detail::random_nodes(detail::parse_random_steps(random_steps), t0, T);
+      nodes = from_file ? nodes_from_file(steps_file, t0) : random_nodes(parse_random_steps(random_steps), t0, T);
       if (from_file) T = nodes.back();
       const std::size_t n = nodes.size() - 1;
       h = n > 0 ? (T - t0) / double(n) : NAN;
@@ -315,11 +440,21 @@ int run_main(int argc, char** argv) {
         const double last = T - (t0 + double(n - 1) * h);
         h_min = n > 1 ? std::min(h, last) : last;
         h_max = n > 1 ? std::max(h, last) : last;
+        if (!whole)
+          last_step_rule = "T - t0 is not a multiple of h: the last step is shortened to " + text_g(last) +
+                           " to end on T";
       }
     }
   } catch (const std::exception& e) {
     return error(e.what());
   }
+  request.t0 = t0;
+  request.T = T;
+  request.h = h;
+  request.nodes = variable ? &nodes : nullptr;
+  request.options = options;
+  request.retry = retry;
+  request.extended_refinement = !no_refinement;
 
   try {
     namespace fs = std::filesystem;
@@ -327,63 +462,74 @@ int run_main(int argc, char** argv) {
     const std::string csv_path = (fs::path(out) / "trajectory.csv").string();
     const std::string json_path = (fs::path(out) / "summary.json").string();
 
-    const typename Scheme::parameters parameters{};
-    typename cg_stepper<Scheme>::state_type z;
-    Scheme::initial_state(parameters, z.data());
-    cg_stepper<Scheme> stepper(parameters, options);
-    if (no_refinement) stepper.set_extended_refinement(false);
-    energy_monitor<Scheme> energy(parameters);
-    integrate_result result;
-    double wall_seconds = 0;
+    run_outcome outcome;
+    std::size_t rows = 0;
     {
-      csv_writer<Scheme> csv(csv_path, parameters);
-      detail::progress_bar progress(t0, T, !quiet);
-      const auto start = std::chrono::steady_clock::now();
-      auto observer = [&](const auto& state, double t) {
-        csv(state, t);
-        energy(state, t);
-        progress(t);
-      };
-      result = variable ? integrate_times(stepper, z, nodes.cbegin(), nodes.cend(), observer, retry)
-                        : integrate_const(stepper, z, t0, T, h, observer, retry);
-      wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress_bar progress(t0, T, !quiet);
+      csv_sink csv(csv_path, d, every, progress);
+      outcome = scheme.run(request, csv);
       progress.finish();
-      csv.flush();
-      if (!csv.good()) return error("writing " + csv_path + " failed");
+      if (!csv.finish()) return error("writing " + csv_path + " failed");
+      rows = csv.rows();
     }
+    const integrate_result& result = outcome.result;
+    const double dH = outcome.max_abs_dH, H0 = std::fabs(outcome.H0);
+    const bool relative = H0 >= tiny_energy;
+    std::vector<std::string> warnings;
+    if (!std::isfinite(dH) || (relative && dH / H0 > energy_warning_level)) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "relative energy error %.3g (max |H_n - H_0| / |H_0|): the step is too large for the "
+                    "dynamics; try a smaller --h",
+                    dH / H0);
+      warnings.emplace_back(text);
+    }
+    const double ns_per_step = result.steps ? 1e9 * outcome.wall_seconds / double(result.steps) : NAN;
 
     nlohmann::json summary = {
-        {"model", Scheme::model_name}, {"k", Scheme::k}, {"quadrature", Scheme::quadrature_name},
-        {"form", Scheme::form}, {"h", h}, {"T", T}, {"steps", result.steps},
-        {"newton_iterations", result.newton_iterations}, {"H0", energy.H0()}, {"H_final", energy.H_final()},
-        {"max_abs_dH", energy.max_abs_dH()}, {"e_H", energy.e_H()}};
-    for (int i = 0; i < Scheme::n_invariants; ++i)
-      summary[std::string("max_abs_d") + Scheme::invariant_names[i]] = energy.max_abs_dI()[i];
+        {"model", d.model_name}, {"k", d.k}, {"quadrature", d.quadrature_name},
+        {"form", d.form}, {"h", h}, {"T", T}, {"t0", t0}, {"steps", result.steps},
+        {"newton_iterations", result.newton_iterations}, {"H0", outcome.H0}, {"H_final", outcome.H_final},
+        {"max_abs_dH", dH}, {"e_H", outcome.e_H}};
+    summary["relative_max_abs_dH"] = relative ? nlohmann::json(dH / H0) : nlohmann::json(nullptr);
+    for (std::size_t i = 0; i < d.invariant_names.size(); ++i)
+      summary["max_abs_d" + d.invariant_names[i]] = outcome.max_abs_dI[i];
     summary["iteration"] = to_string(options.iteration);
     summary["steps_fixed_point"] = result.steps_by_kind[static_cast<int>(iteration_kind::fixed_point)];
     summary["steps_simplified_newton"] = result.steps_by_kind[static_cast<int>(iteration_kind::simplified_newton)];
     summary["steps_newton"] = result.steps_by_kind[static_cast<int>(iteration_kind::newton)];
     summary["fixed_point_sweeps"] = result.fixed_point_sweeps;
     summary["jacobians"] = result.jacobians;
-    summary["extended_refinement"] = cg_stepper<Scheme>::supports_extended_refinement && !no_refinement;
+    summary["extended_refinement"] = d.supports_extended_refinement && !no_refinement;
     summary["h_min"] = h_min;
     summary["h_max"] = h_max;
     summary["steps_source"] = steps_source;
+    summary["last_step"] = last_step_rule.empty() ? "every step is h" : last_step_rule;
     summary["step_halvings"] = result.halvings;
-    summary["wall_seconds"] = wall_seconds;
+    nlohmann::json parameters = nlohmann::json::object(), initial = nlohmann::json::object();
+    for (std::size_t i = 0; i < d.parameter_names.size(); ++i) parameters[d.parameter_names[i]] = request.parameters[i];
+    for (std::size_t i = 0; i < d.state_names.size(); ++i) initial[d.state_names[i]] = outcome.initial_state[i];
+    summary["parameters"] = parameters;
+    summary["initial_state"] = initial;
+    summary["output_every"] = every;
+    summary["output_rows"] = rows;
+    summary["wall_seconds"] = outcome.wall_seconds;
+    summary["ns_per_step"] = std::isfinite(ns_per_step) ? nlohmann::json(ns_per_step) : nlohmann::json(nullptr);
+    summary["warnings"] = warnings;
     summary["status"] = result.message();
     std::ofstream json_file(json_path);
     json_file << summary.dump(2) << '\n';
     if (!json_file) return error("writing " + json_path + " failed");
 
+    for (const auto& w : warnings) std::fprintf(stderr, "tfem: warning: %s\n", w.c_str());
     if (!quiet) {
-      const double dH = energy.max_abs_dH(), H0 = std::fabs(energy.H0());
-      std::printf("%s  cG(%d)  %s  (%s form)\n", Scheme::model_name, Scheme::k, Scheme::quadrature_name, Scheme::form);
+      std::printf("%s  cG(%d)  %s  (%s form)\n", d.model_name.c_str(), d.k, d.quadrature_name.c_str(), d.form.c_str());
       if (variable)
         std::printf("  steps              %zu  (%s: h = %g .. %g, mean %g, t = %g .. %g)\n", result.steps,
                     from_file ? steps_file.c_str() : "random", h_min, h_max, h, t0, T);
       else
         std::printf("  steps              %zu  (h = %g, t = %g .. %g)\n", result.steps, h, t0, T);
+      if (!last_step_rule.empty()) std::printf("  last step          %s\n", last_step_rule.c_str());
       const double per = result.steps ? 1.0 / double(result.steps) : 0.0;
       std::printf("  iteration          %s: fixed point %zu, simplified Newton %zu, Newton %zu steps\n",
                   to_string(options.iteration),
@@ -393,13 +539,18 @@ int run_main(int argc, char** argv) {
       std::printf("  per step           %.2f fixed-point sweeps, %.2f linear solves, %.2f Jacobians\n",
                   double(result.fixed_point_sweeps) * per, double(result.newton_iterations) * per,
                   double(result.jacobians) * per);
-      std::printf("  H0                 %.17g\n", energy.H0());
-      if (H0 > dH)  // relative to H0 only when H0 is not itself at the level of the error
+      std::printf("  H0                 %.17g\n", outcome.H0);
+      if (relative)
         std::printf("  max |H_n - H_0|    %.3e  (relative %.3e)\n", dH, dH / H0);
       else
-        std::printf("  max |H_n - H_0|    %.3e  (relative: n/a, |H0| too small)\n", dH);
-      std::printf("  wall time          %.3f s\n", wall_seconds);
-      std::printf("  wrote              %s\n                     %s\n", csv_path.c_str(), json_path.c_str());
+        std::printf("  max |H_n - H_0|    %.3e  (relative: n/a, |H0| < 1e-12)\n", dH);
+      for (std::size_t i = 0; i < d.invariant_names.size(); ++i)
+        std::printf("  max |%s_n - %s_0|%*s%.3e\n", d.invariant_names[i].c_str(), d.invariant_names[i].c_str(),
+                    int(std::max<long>(1, 6 - 2 * long(d.invariant_names[i].size()))), "", outcome.max_abs_dI[i]);
+      std::printf("  wall time          %.3f s (%.0f ns per step, output included)\n", outcome.wall_seconds,
+                  std::isfinite(ns_per_step) ? ns_per_step : 0.0);
+      std::printf("  wrote              %s (%zu rows)\n                     %s\n", csv_path.c_str(), rows,
+                  json_path.c_str());
     }
     if (!result.ok()) return error(result.message());
     return 0;
@@ -408,4 +559,4 @@ int run_main(int argc, char** argv) {
   }
 }
 
-}  // namespace tfem
+}  // namespace tfem::runner

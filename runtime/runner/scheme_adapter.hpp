@@ -1,0 +1,113 @@
+// The per-scheme half of the runner (scheme_runner.hpp): a cg_stepper for Scheme driven
+// by integrate_const / integrate_times, with the energy monitor, behind the virtual
+// interface the prebuilt runner library calls.
+#pragma once
+#include <chrono>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include <tfem/cg_stepper.hpp>
+#include <tfem/integrate.hpp>
+#include <tfem/observers.hpp>
+
+#include "scheme_runner.hpp"
+
+namespace tfem::runner {
+
+// Headers that name their parameters (parameter_names, parameter_members) can have them
+// set at run time; others run with the model file's values only.
+template <class S, class = void>
+struct has_parameter_members : std::false_type {};
+template <class S>
+struct has_parameter_members<S, std::void_t<decltype(S::parameter_names), decltype(S::parameter_members)>>
+    : std::true_type {};
+
+template <class Scheme>
+class scheme_adapter final : public scheme_runner {
+ public:
+  using parameters_type = typename Scheme::parameters;
+  using stepper_type = cg_stepper<Scheme>;
+
+  scheme_adapter() {
+    d_.model_name = Scheme::model_name;
+    d_.quadrature_name = Scheme::quadrature_name;
+    d_.form = Scheme::form;
+    d_.k = Scheme::k;
+    for (const char* n : Scheme::state_names) d_.state_names.emplace_back(n);
+    for (const char* n : Scheme::invariant_names) d_.invariant_names.emplace_back(n);
+    if constexpr (has_parameter_members<Scheme>::value) {
+      const parameters_type defaults{};
+      for (std::size_t i = 0; i < Scheme::parameter_names.size(); ++i) {
+        d_.parameter_names.emplace_back(Scheme::parameter_names[i]);
+        d_.parameter_defaults.push_back(defaults.*Scheme::parameter_members[i]);
+      }
+    }
+    d_.supports_extended_refinement = stepper_type::supports_extended_refinement;
+  }
+
+  const scheme_description& describe() const override { return d_; }
+  bool supports(iteration_kind iteration) const override { return stepper_type::supports(iteration); }
+
+  std::vector<double> initial_state(const std::vector<double>& values) const override {
+    const parameters_type P = parameters_from(values);
+    std::vector<double> z(Scheme::n_state);
+    Scheme::initial_state(P, z.data());
+    return z;
+  }
+
+  run_outcome run(const run_request& request, node_sink& sink) const override {
+    const parameters_type P = parameters_from(request.parameters);
+    typename stepper_type::state_type z;
+    if (request.initial_state.empty()) {
+      Scheme::initial_state(P, z.data());
+    } else {
+      if (request.initial_state.size() != std::size_t(Scheme::n_state))
+        throw std::invalid_argument("initial state: expected " + std::to_string(Scheme::n_state) + " values");
+      for (int i = 0; i < Scheme::n_state; ++i) z(i) = request.initial_state[std::size_t(i)];
+    }
+    run_outcome out;
+    out.initial_state.assign(z.data(), z.data() + Scheme::n_state);
+    stepper_type stepper(P, request.options);
+    if (!request.extended_refinement) stepper.set_extended_refinement(false);
+    energy_monitor<Scheme> energy(P);
+    auto observer = [&](const typename stepper_type::state_type& state, double t) {
+      std::array<double, Scheme::n_invariants> invariants{};
+      Scheme::invariants(P, state.data(), invariants.data());
+      sink(t, state.data(), Scheme::hamiltonian(P, state.data()), invariants.data());
+      energy(state, t);
+    };
+    const auto start = std::chrono::steady_clock::now();
+    out.result = request.nodes
+                     ? integrate_times(stepper, z, request.nodes->cbegin(), request.nodes->cend(), observer, request.retry)
+                     : integrate_const(stepper, z, request.t0, request.T, request.h, observer, request.retry);
+    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.H0 = energy.H0();
+    out.H_final = energy.H_final();
+    out.max_abs_dH = energy.max_abs_dH();
+    out.e_H = energy.e_H();
+    out.max_abs_dI.assign(energy.max_abs_dI().begin(), energy.max_abs_dI().end());
+    return out;
+  }
+
+ private:
+  // The model's parameters with the given values (empty: the model file's).
+  static parameters_type parameters_from(const std::vector<double>& values) {
+    parameters_type P{};
+    if constexpr (has_parameter_members<Scheme>::value) {
+      if (!values.empty()) {
+        if (values.size() != Scheme::parameter_names.size())
+          throw std::invalid_argument("parameters: expected " + std::to_string(Scheme::parameter_names.size()) +
+                                      " values");
+        for (std::size_t i = 0; i < values.size(); ++i) P.*Scheme::parameter_members[i] = values[i];
+      }
+    } else {
+      if (!values.empty()) throw std::invalid_argument("this stepper's header does not name its parameters");
+    }
+    return P;
+  }
+
+  scheme_description d_;
+};
+
+}  // namespace tfem::runner

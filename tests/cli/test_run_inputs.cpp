@@ -1,0 +1,141 @@
+// `tfem run` inputs and summaries end to end: parameters and initial values set at run
+// time without recompiling, --every, the energy warning, the last-step rule, ns per step,
+// the per-model output folder, --version, and a generator whose output does not vary
+// from run to run (the runner cache is keyed by it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "../support/command.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string tfem = TFEM_BINARY;
+const std::string src = TFEM_SOURCE_DIR;
+const std::string work = TFEM_TEST_WORK_DIR;
+
+tfem_test::command_result sh(const std::string& cmd) { return tfem_test::run_command(cmd, src, work + "/cache"); }
+nlohmann::json summary(const std::string& dir) {
+  return nlohmann::json::parse(tfem_test::read_file(dir + "/summary.json"));
+}
+const std::string pendulum_midpoint = " run models/pendulum.toml --k 1 --quadrature midpoint";
+
+// H = p^2 / (2 m l^2) - m g l cos(q) (models/pendulum.toml) at the state the run reports.
+TEST(RunInputs, SetAndInitialChangeTheRunWithoutRecompiling) {
+  const std::string a = work + "/inputs_default", b = work + "/inputs_set";
+  const auto first = sh(tfem + pendulum_midpoint + " --h 0.1 --T 1 --out " + a);
+  ASSERT_EQ(first.code, 0) << first.out;
+  const auto second =
+      sh(tfem + pendulum_midpoint + " --h 0.1 --T 1 --set g=3.7 --set l=2 --initial q=1.2 --out " + b);
+  ASSERT_EQ(second.code, 0) << second.out;
+  EXPECT_EQ(second.out.find("compiling"), std::string::npos) << second.out;
+
+  const auto j = summary(b);
+  EXPECT_EQ(j["parameters"]["g"], 3.7);
+  EXPECT_EQ(j["parameters"]["l"], 2.0);
+  EXPECT_EQ(j["parameters"]["m"], 1.0);
+  EXPECT_EQ(j["initial_state"]["q"], 1.2);
+  EXPECT_EQ(j["initial_state"]["p"], 0.0);
+  // H0 = -m g l cos(q0), rounded as the generated H rounds it: a few ulps (4 roundings).
+  const double H0 = -1.0 * 3.7 * 2.0 * std::cos(1.2);
+  EXPECT_NEAR(j["H0"].get<double>(), H0, 1e-15 * std::fabs(H0));
+  // The first CSV row is the initial state.
+  const std::string csv = tfem_test::read_file(b + "/trajectory.csv");
+  const std::string row = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+  EXPECT_EQ(row.substr(0, row.find(",", row.find(",") + 1)), "0,1.2") << row;
+  // The defaults are recorded too, and they give a different trajectory.
+  const auto d = summary(a);
+  EXPECT_EQ(d["parameters"]["g"], 9.81);
+  EXPECT_NE(d["H_final"], j["H_final"]);
+}
+
+TEST(RunInputs, EveryWritesEveryNthNodeAndTheLastOne) {
+  const std::string dir = work + "/inputs_every";
+  const auto r = sh(tfem + pendulum_midpoint + " --h 0.1 --T 8 --every 7 --quiet --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  // 81 nodes t_0 .. t_80: t_0, t_7, ..., t_77 (12 rows) and t_80.
+  const std::string csv = tfem_test::read_file(dir + "/trajectory.csv");
+  EXPECT_EQ(tfem_test::count_lines(csv), 1 + 13);
+  const auto last_row = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_EQ(last_row.substr(0, last_row.find(',')), "8");
+  const auto j = summary(dir);
+  EXPECT_EQ(j["output_rows"], 13);
+  EXPECT_EQ(j["output_every"], 7);
+  EXPECT_EQ(j["steps"], 80);
+}
+
+// The midpoint rule at h = 0.5 on the pendulum from q = 1 (H0 = -5.3): a relative energy
+// error of 2.6e-2, above the 1e-2 the runner warns at. The run converged: status ok, exit 0.
+TEST(RunInputs, LargeEnergyErrorWarnsButTheRunSucceeds) {
+  const std::string dir = work + "/inputs_warning";
+  const auto r = sh(tfem + pendulum_midpoint + " --initial q=1 --h 0.5 --T 50 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("tfem: warning: relative energy error"), std::string::npos) << r.out;
+  const auto j = summary(dir);
+  EXPECT_EQ(j["status"], "ok");
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  EXPECT_GT(j["relative_max_abs_dH"].get<double>(), 1e-2);
+  // The paper's scene (released from the horizontal, H0 = 0 to rounding): no relative error,
+  // no warning, and the summary says why.
+  const std::string scene = work + "/inputs_scene";
+  const auto s = sh(tfem + " run models/pendulum.toml --out " + scene);
+  ASSERT_EQ(s.code, 0) << s.out;
+  EXPECT_EQ(s.out.find("warning"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("(relative: n/a, |H0| < 1e-12)"), std::string::npos) << s.out;
+  EXPECT_TRUE(summary(scene)["relative_max_abs_dH"].is_null());
+  EXPECT_EQ(summary(scene)["warnings"].size(), 0u);
+}
+
+TEST(RunInputs, SummaryStatesTheLastStepRuleAndTheCostPerStep) {
+  const std::string dir = work + "/inputs_last_step";
+  const auto r = sh(tfem + pendulum_midpoint + " --h 0.3 --T 1 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("last step          T - t0 is not a multiple of h: the last step is shortened to 0.1"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(" ns per step"), std::string::npos) << r.out;
+  const auto j = summary(dir);
+  EXPECT_EQ(j["steps"], 4);
+  EXPECT_NE(j["last_step"].get<std::string>().find("shortened"), std::string::npos);
+  EXPECT_GT(j["ns_per_step"].get<double>(), 0.0);
+  const auto whole = sh(tfem + pendulum_midpoint + " --h 0.25 --T 1 --quiet --out " + dir);
+  ASSERT_EQ(whole.code, 0) << whole.out;
+  EXPECT_EQ(summary(dir)["last_step"], "every step is h");
+}
+
+TEST(RunInputs, DefaultOutputFolderIsPerModel) {
+  const std::string cwd = work + "/inputs_cwd";
+  fs::remove_all(cwd);
+  fs::create_directories(cwd);
+  const auto r = sh("cd '" + cwd + "' && " + tfem + " run '" + src + "/models/pendulum.toml' --T 1 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(cwd + "/tfem-out/pendulum/summary.json"));
+  EXPECT_TRUE(fs::exists(cwd + "/tfem-out/pendulum/trajectory.csv"));
+}
+
+TEST(RunInputs, VersionIsPrinted) {
+  const auto r = sh(tfem + " --version");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "tfem 0.1.0\n");
+}
+
+// The outer solar system's header is long enough that GiNaC's run-dependent term order
+// showed (a sum came out as (-1) * (-x) in some runs, printed "(x)"). Five runs, one text.
+TEST(RunInputs, GeneratedHeaderIsTheSameInEveryRun) {
+  std::set<std::string> texts;
+  for (int i = 0; i < 5; ++i) {
+    const std::string out = work + "/gen_determinism_" + std::to_string(i) + ".hpp";
+    const auto r = sh(tfem + " gen models/solar_system.toml --k 2 -o " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    texts.insert(tfem_test::read_file(out));
+  }
+  EXPECT_EQ(texts.size(), 1u);
+}
+
+}  // namespace
