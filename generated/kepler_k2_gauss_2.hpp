@@ -67,7 +67,7 @@ struct scheme {
     z[0] = t_0;
     z[1] = 0.0;
     z[2] = 0.0;
-    z[3] = std::sqrt(((P.mu * (1.0 + P.e)) / t_0));
+    z[3] = std::sqrt((P.mu * (1.0 + P.e)) / t_0);
   }
 
   // H at z; T = long double serves the round-off guards of (26) and (47).

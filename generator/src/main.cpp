@@ -232,6 +232,10 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "NAME=VALUE: set a model parameter for this run, no recompiling (repeatable)");
   run->add_option("--initial", initials,
                   "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+  std::string scan;
+  run->add_option("--scan", scan,
+                  "NAME=FROM:TO:COUNT: run COUNT values of a parameter or an initial value with one compiled "
+                  "stepper; one row per value in DIR/scan.csv");
   std::size_t every = 1;
   run->add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always; default 1)");
   run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
@@ -414,6 +418,7 @@ int main(int argc, char** argv) {
     for (const auto& a : sets) args.insert(args.end(), {"--set", a});
     for (const auto& a : initials) args.insert(args.end(), {"--initial", a});
     if (every != 1) args.insert(args.end(), {"--every", std::to_string(every)});
+    if (!scan.empty()) args.insert(args.end(), {"--scan", scan});
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());

@@ -261,7 +261,7 @@ class reader {
         if (kv > (1 << 20)) fail("[scene] k", "the polynomial degree is far too large (got " + std::to_string(kv) + ")");
         m.defaults.k = static_cast<int>(kv);
       }
-      if (const auto* qd = find(*sc, "quadrature")) m.defaults.quadrature = string_at(*qd, "[scene] quadrature");
+      if (const auto* qd = find(*sc, "quadrature")) m.defaults.quadrature = text_at(*qd, "[scene] quadrature");  // a rule's name, not an expression
       // Checked here too, so that `tfem gen` rejects them and `tfem run` names the file and
       // key instead of --h/--T (bad_input/scene_h_*, scene_T_negative).
       if (const auto* h = find(*sc, "h")) {

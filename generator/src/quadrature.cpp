@@ -31,7 +31,7 @@ std::string quadrature_spec::identifier() const {
 
 quadrature_spec parse_quadrature(const std::string& text) {
   const std::string accepted =
-      "expected gauss:N (N >= 1), midpoint, trapezoidal, exact or discrete-gradient";
+      "expected gauss:N (N = 1.." + std::to_string(max_gauss_points) + "), midpoint, trapezoidal, exact or discrete-gradient";
   quadrature_spec s;
   if (text == "midpoint") s.kind = quadrature_kind::midpoint;
   else if (text == "trapezoidal") s.kind = quadrature_kind::trapezoidal;

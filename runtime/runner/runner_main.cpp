@@ -312,6 +312,109 @@ constexpr double tiny_energy = 1e-12;
 // is too large for the dynamics. It gets a warning (the run still converged: status ok).
 constexpr double energy_warning_level = 1e-2;
 
+// --scan NAME=FROM:TO:COUNT: which value (a parameter, else a state variable's initial
+// value) and the COUNT equally spaced values from FROM to TO (both included).
+struct scan_spec {
+  std::string name;
+  bool parameter = true;
+  std::size_t index = 0;
+  std::vector<double> values;
+};
+
+scan_spec parse_scan(const std::string& text, const scheme_description& d) {
+  const std::string usage = "--scan: expected NAME=FROM:TO:COUNT (e.g. g=1:20:64), got '" + text + "'";
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw std::runtime_error(usage);
+  scan_spec s;
+  s.name = text.substr(0, eq);
+  const std::string range = text.substr(eq + 1);
+  const auto a = range.find(':');
+  const auto b = a == std::string::npos ? a : range.find(':', a + 1);
+  if (b == std::string::npos || range.find(':', b + 1) != std::string::npos) throw std::runtime_error(usage);
+  double from = NAN, to = NAN, count = NAN;
+  if (!parse_double(range.substr(0, a), from) || !parse_double(range.substr(a + 1, b - a - 1), to) ||
+      !parse_double(range.substr(b + 1), count) || !std::isfinite(from) || !std::isfinite(to))
+    throw std::runtime_error(usage);
+  if (!(count >= 1 && count <= 1e6 && count == std::floor(count)))
+    throw std::runtime_error("--scan: COUNT must be a whole number from 1 to 1000000, got '" + range.substr(b + 1) + "'");
+  auto in = [&](const std::vector<std::string>& names) { return std::find(names.begin(), names.end(), s.name); };
+  if (const auto it = in(d.parameter_names); it != d.parameter_names.end()) {
+    s.index = std::size_t(it - d.parameter_names.begin());
+  } else if (const auto st = in(d.state_names); st != d.state_names.end()) {
+    s.parameter = false;
+    s.index = std::size_t(st - d.state_names.begin());
+  } else {
+    throw std::runtime_error("--scan: '" + s.name + "' is neither a parameter (" + join_names(d.parameter_names) +
+                             ") nor a state variable (" + join_names(d.state_names) + ")");
+  }
+  const auto n = static_cast<std::size_t>(count);
+  for (std::size_t i = 0; i < n; ++i)
+    s.values.push_back(n == 1 ? from : from + (to - from) * double(i) / double(n - 1));
+  if (n > 1) s.values.back() = to;
+  return s;
+}
+
+// Receives the nodes of a scan run: only the progress is shown.
+class no_output final : public node_sink {
+ public:
+  void operator()(double, const double*, double, const double*) override {}
+};
+
+// Runs every scan value with the same compiled stepper and writes DIR/scan.csv: the value,
+// status, steps, H0, max |dH| (absolute and relative), each invariant's drift, the final
+// H, Newton iterations per step and ns per step. A value whose run fails keeps its row
+// (status says why, the numbers are where it stopped) and makes the exit status 2.
+int run_scan(const scheme_runner& scheme, const run_request& base, const scan_spec& scan, const std::string& out,
+             bool quiet) {
+  const scheme_description& d = scheme.describe();
+  namespace fs = std::filesystem;
+  fs::create_directories(out);
+  const std::string path = (fs::path(out) / "scan.csv").string();
+  std::ofstream csv(path);
+  if (!csv) throw std::runtime_error("cannot open " + path + " for writing");
+  csv << scan.name << ",status,steps,H0,max_abs_dH,relative_max_abs_dH";
+  for (const auto& n : d.invariant_names) csv << ",max_abs_d" << n;
+  csv << ",H_final,newton_iterations_per_step,ns_per_step\n";
+  std::size_t failed = 0;
+  no_output sink;
+  for (std::size_t i = 0; i < scan.values.size(); ++i) {
+    run_request request = base;
+    const double value = scan.values[i];
+    if (scan.parameter) {
+      request.parameters[scan.index] = value;
+    } else {
+      if (request.initial_state.empty()) request.initial_state = scheme.initial_state(request.parameters);
+      request.initial_state[scan.index] = value;
+    }
+    const run_outcome o = scheme.run(request, sink);
+    const auto& r = o.result;
+    if (!r.ok()) ++failed;
+    const double H0 = std::fabs(o.H0);
+    char line[512];
+    std::snprintf(line, sizeof line, "%.17g,\"%s\",%zu,%.17g,%.17g,", value, r.message().c_str(), r.steps, o.H0,
+                  o.max_abs_dH);
+    csv << line;
+    if (H0 >= tiny_energy) csv << format_g(o.max_abs_dH / H0);
+    for (double dI : o.max_abs_dI) csv << "," << format_g(dI);
+    const double per = r.steps ? 1.0 / double(r.steps) : 0.0;
+    csv << "," << format_g(o.H_final) << "," << format_g(double(r.newton_iterations) * per) << ","
+        << (r.steps ? format_g(1e9 * o.wall_seconds / double(r.steps)) : std::string()) << "\n";
+    if (!quiet) std::fprintf(stderr, "\rtfem: scan %s: %zu of %zu", scan.name.c_str(), i + 1, scan.values.size());
+  }
+  if (!quiet) std::fputc('\n', stderr);
+  csv.flush();
+  if (!csv) throw std::runtime_error("writing " + path + " failed");
+  if (!quiet)
+    std::printf("%s  cG(%d)  %s: scan of %s over %zu values, %zu failed\n  wrote              %s\n", d.model_name.c_str(),
+                d.k, d.quadrature_name.c_str(), scan.name.c_str(), scan.values.size(), failed, path.c_str());
+  if (failed > 0) {
+    std::fprintf(stderr, "tfem: error: --scan: %zu of %zu runs failed (their rows in %s say why)\n", failed,
+                 scan.values.size(), path.c_str());
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv, const scheme_runner& scheme) {
@@ -348,6 +451,10 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   app.add_option("--set", sets, "NAME=VALUE: a parameter of the model (repeatable; default: the model file's)");
   app.add_option("--initial", initials,
                  "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+  std::string scan_text;
+  app.add_option("--scan", scan_text,
+                 "NAME=FROM:TO:COUNT: run COUNT equally spaced values of a parameter or an initial value with "
+                 "this one compiled stepper; one row per value in DIR/scan.csv (no trajectory)");
   app.add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always)")
       ->capture_default_str();
   app.add_flag("--quiet", quiet, "no summary or progress output");
@@ -456,6 +563,14 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.retry = retry;
   request.extended_refinement = !no_refinement;
 
+  if (!scan_text.empty()) {
+    try {
+      return run_scan(scheme, request, parse_scan(scan_text, d), out, quiet);
+    } catch (const std::exception& e) {
+      return error(e.what());
+    }
+  }
+
   try {
     namespace fs = std::filesystem;
     fs::create_directories(out);
@@ -476,7 +591,9 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     const double dH = outcome.max_abs_dH, H0 = std::fabs(outcome.H0);
     const bool relative = H0 >= tiny_energy;
     std::vector<std::string> warnings;
-    if (!std::isfinite(dH) || (relative && dH / H0 > energy_warning_level)) {
+    // Only for a run that succeeded: a failed one says why, and its energy on the way to the
+    // failure is no news.
+    if (result.ok() && (!std::isfinite(dH) || (relative && dH / H0 > energy_warning_level))) {
       char text[200];
       std::snprintf(text, sizeof text,
                     "relative energy error %.3g (max |H_n - H_0| / |H_0|): the step is too large for the "

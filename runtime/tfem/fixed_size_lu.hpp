@@ -25,7 +25,8 @@
 namespace tfem {
 
 // Scalar: double, or std::complex<double> for the complex blocks of simplified Newton
-// (the pivot is then the largest modulus).
+// (the pivot is then the largest modulus). The row products of the solve are written
+// conjugate().dot(): Eigen's dot conjugates its left side (for real scalars a no-op).
 template <int N, class Scalar = double>
 class fixed_size_lu {
   static_assert(N >= 1, "at least one unknown");
@@ -58,9 +59,9 @@ class fixed_size_lu {
       forward<1>(x);
       backward<N - 1>(x);
     } else {
-      for (int i = 1; i < N; ++i) x(i) -= lu_.row(i).head(i).dot(x.head(i));
+      for (int i = 1; i < N; ++i) x(i) -= lu_.row(i).head(i).conjugate().dot(x.head(i));
       for (int i = N - 1; i >= 0; --i) {
-        if (i < N - 1) x(i) -= lu_.row(i).tail(N - i - 1).dot(x.tail(N - i - 1));
+        if (i < N - 1) x(i) -= lu_.row(i).tail(N - i - 1).conjugate().dot(x.tail(N - i - 1));
         x(i) /= lu_(i, i);
       }
     }
@@ -124,7 +125,7 @@ class fixed_size_lu {
   template <int i>
   void forward(vector_type& x) const {
     if constexpr (i < N) {
-      x(i) -= lu_.row(i).template head<i>().dot(x.template head<i>());
+      x(i) -= lu_.row(i).template head<i>().conjugate().dot(x.template head<i>());
       forward<i + 1>(x);
     }
   }
@@ -134,7 +135,7 @@ class fixed_size_lu {
   void backward(vector_type& x) const {
     if constexpr (i >= 0) {
       constexpr int rest = N - i - 1;
-      if constexpr (rest > 0) x(i) -= lu_.row(i).template tail<rest>().dot(x.template tail<rest>());
+      if constexpr (rest > 0) x(i) -= lu_.row(i).template tail<rest>().conjugate().dot(x.template tail<rest>());
       x(i) /= lu_(i, i);
       backward<i - 1>(x);
     }

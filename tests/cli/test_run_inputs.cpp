@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "../support/command.hpp"
@@ -53,6 +54,36 @@ TEST(RunInputs, SetAndInitialChangeTheRunWithoutRecompiling) {
   const auto d = summary(a);
   EXPECT_EQ(d["parameters"]["g"], 9.81);
   EXPECT_NE(d["H_final"], j["H_final"]);
+}
+
+// One compiled stepper for every value: H0 = -m g l cos(q0) in each row.
+TEST(RunInputs, ScanRunsEveryValueAndWritesOneRowEach) {
+  const std::string dir = work + "/inputs_scan";
+  const auto r = sh(tfem + pendulum_midpoint + " --h 0.1 --T 1 --initial q=1 --scan g=1:4:4 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("compiling"), std::string::npos) << r.out;  // the earlier tests compiled it
+  std::istringstream csv(tfem_test::read_file(dir + "/scan.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.substr(0, line.find(",H0")), "g,status,steps");
+  for (int g = 1; g <= 4; ++g) {
+    ASSERT_TRUE(std::getline(csv, line)) << g;
+    std::istringstream row(line);
+    std::string value, status, steps, H0;
+    std::getline(row, value, ',');
+    std::getline(row, status, ',');
+    std::getline(row, steps, ',');
+    std::getline(row, H0, ',');
+    EXPECT_EQ(std::stod(value), double(g));
+    EXPECT_EQ(status, "\"ok\"");
+    EXPECT_EQ(steps, "10");
+    EXPECT_NEAR(std::stod(H0), -double(g) * std::cos(1.0), 1e-15 * g);
+  }
+  EXPECT_FALSE(std::getline(csv, line));
+  // An initial value scans the same way.
+  const auto q = sh(tfem + pendulum_midpoint + " --h 0.1 --T 1 --scan q=0.5:1.5:3 --quiet --out " + dir);
+  ASSERT_EQ(q.code, 0) << q.out;
+  EXPECT_EQ(tfem_test::count_lines(tfem_test::read_file(dir + "/scan.csv")), 1 + 3);
 }
 
 TEST(RunInputs, EveryWritesEveryNthNodeAndTheLastOne) {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <random>
 #include <tfem/fixed_size_lu.hpp>
@@ -49,7 +50,46 @@ void expect_same_as_eigen(unsigned seed, int trials) {
   }
 }
 
+// Complex scalars (simplified Newton's blocks I - h lambda J, lambda complex): the solution
+// against Eigen's PartialPivLU, and the residual. (The first version used Eigen's dot() in
+// the substitutions, which conjugates its left side: solutions off by 1e-8 and more, caught
+// by simplified Newton diverging on the FPU chain.)
+template <int N>
+void expect_complex_solves(unsigned seed, int trials) {
+  using scalar = std::complex<double>;
+  using matrix = tfem::square_matrix<scalar, N>;
+  using vector = Eigen::Matrix<scalar, N, 1>;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (int t = 0; t < trials; ++t) {
+    matrix K = tfem::make_square_matrix<scalar, N>();
+    vector b;
+    for (int i = 0; i < N; ++i) {
+      b(i) = {u(rng), u(rng)};
+      for (int j = 0; j < N; ++j) K(i, j) = {u(rng), u(rng)};
+    }
+    if (t % 2) K.diagonal() *= 1e-3;
+    tfem::fixed_size_lu<N, scalar> lu;
+    ASSERT_TRUE(lu.compute(K));
+    const Eigen::PartialPivLU<matrix> ref(K);
+    const vector x = lu.solve(b), xr = ref.solve(b);
+    const double kappa = K.template lpNorm<Eigen::Infinity>() * ref.inverse().template lpNorm<Eigen::Infinity>();
+    EXPECT_LE((x - xr).template lpNorm<Eigen::Infinity>(), 8 * N * eps * kappa * xr.template lpNorm<Eigen::Infinity>())
+        << "N = " << N << ", trial " << t << ", kappa " << kappa;
+    EXPECT_LE((K * x - b).template lpNorm<Eigen::Infinity>(),
+              8 * N * eps * K.template lpNorm<Eigen::Infinity>() * x.template lpNorm<Eigen::Infinity>());
+  }
+}
+
 }  // namespace
+
+TEST(FixedSizeLu, ComplexSystemsAreSolved) {
+  expect_complex_solves<1>(101, 20);
+  expect_complex_solves<3>(103, 100);
+  expect_complex_solves<12>(112, 50);  // unrolled
+  expect_complex_solves<20>(120, 20);  // loops
+}
 
 // TFEM_LU_TEST_FEW_SIZES (the sanitized build, tools/test-sanitized.sh): each unrolled size
 // is its own set of template instances, and under ASan/UBSan they compile slowly, so that
