@@ -132,7 +132,8 @@ int main(int argc, char** argv) {
           [&] {
             stepper_type stepper(P, options);
             state_type z = z0;
-            tfem::integrate_n_steps(stepper, z, 0.0, h, static_cast<std::size_t>(steps), [](const state_type&, double) {});
+            // Checked on the run above (result.ok()); the timed repeats do the same work.
+            (void)tfem::integrate_n_steps(stepper, z, 0.0, h, static_cast<std::size_t>(steps), [](const state_type&, double) {});
             escape(z.data());
           },
           repetitions, min_seconds);

@@ -19,7 +19,7 @@ target_include_directories(tfem_generator PUBLIC src)
 target_link_libraries(tfem_generator PUBLIC PkgConfig::GINAC PRIVATE tfem_runtime)
 target_compile_options(tfem_generator PRIVATE -Wall -Wextra)
 
-add_executable(tfem src/main.cpp src/build_cache.cpp)
+add_executable(tfem src/main.cpp src/build_cache.cpp src/compare.cpp src/plot.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -86,6 +86,8 @@ void spit(const fs::path& p, const std::string& s) {
   if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
+}  // namespace
+
 // Runs argv without a shell (no quoting problems), capturing stdout+stderr.
 int run_capture(const std::vector<std::string>& argv, std::string& output) {
   int pipefd[2];
@@ -113,6 +115,8 @@ int run_capture(const std::vector<std::string>& argv, std::string& output) {
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
+
+namespace {
 
 // The identity lines of the first processor in /proc/cpuinfo; empty if there is none.
 std::string cpuinfo_identity() {

@@ -3,7 +3,9 @@
 // runtime headers, compiler command), so that a second run of the same scheme
 // does not compile again.
 #pragma once
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace tfem {
 
@@ -37,6 +39,10 @@ std::string pch_root();
 
 compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& namespace_name,
                                   bool verbose);
+
+// Runs argv (no shell), stdout and stderr captured together; returns the exit status
+// (128 for a signal).
+int run_capture(const std::vector<std::string>& argv, std::string& output);
 
 // 64-bit FNV-1a: a stable content hash (std::hash is not stable across builds).
 std::uint64_t fnv1a(const std::string& data, std::uint64_t seed = 14695981039346656037ull);

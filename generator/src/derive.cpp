@@ -1,5 +1,8 @@
 #include "derive.hpp"
 
+#include <Eigen/Dense>
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -180,6 +183,44 @@ bool all_zero(const ex_matrix& m) {
   return true;
 }
 
+namespace {
+// M(q_0) with the model file's parameters must be positive definite (T = p^T M^-1 p / 2):
+// said here, naming the key, instead of after the compile as a fault of the first step.
+// Sylvester's criterion on the leading principal minors, evaluated in double.
+void check_mass_matrix_at_start(const model& m, const derived_model& d) {
+  GiNaC::exmap at_start;
+  for (std::size_t i = 0; i < d.params.size(); ++i) at_start[d.params[i]] = GiNaC::numeric(m.parameters[i].value);
+  for (std::size_t i = 0; i < d.n; ++i) at_start[d.q[i]] = d.initial[i].subs(at_start);
+  Eigen::MatrixXd M(d.n, d.n);
+  for (std::size_t i = 0; i < d.n; ++i)
+    for (std::size_t j = 0; j < d.n; ++j) {
+      const ex v = GiNaC::evalf(d.M[i][j].subs(at_start));
+      if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
+        throw input_error(m.file, "[natural] mass_matrix[" + std::to_string(i) + "][" + std::to_string(j) + "]",
+                          "not a real number at the initial state");
+      M(Eigen::Index(i), Eigen::Index(j)) = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+    }
+  const bool constant = [&] {
+    for (const auto& row : d.M)
+      for (const auto& e : row)
+        for (const auto& q : d.q)
+          if (e.has(q)) return false;
+    return true;
+  }();
+  for (Eigen::Index r = 1; r <= M.rows(); ++r) {
+    const double minor = M.topLeftCorner(r, r).determinant();
+    if (!(minor > 0)) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.3g", minor);
+      throw input_error(m.file, "[natural] mass_matrix",
+                        std::string("not positive definite ") + (constant ? "(it is constant)" : "at the initial state") +
+                            " with the model's parameters: its leading minor of order " + std::to_string(r) + " is " +
+                            value + "; the kinetic energy p^T M^-1 p / 2 needs M positive definite");
+    }
+  }
+}
+}  // namespace
+
 derived_model derive(const model& m) {
   derived_model d;
   d.source = m;
@@ -275,6 +316,7 @@ derived_model derive(const model& m) {
     d.initial.push_back(reader.parse(m.initial_q[i], "[initial] q[" + std::to_string(i) + "]", pars, init_why));
   for (std::size_t i = 0; i < d.n; ++i)
     d.initial.push_back(reader.parse(m.initial_p[i], "[initial] p[" + std::to_string(i) + "]", pars, init_why));
+  if (d.natural()) check_mass_matrix_at_start(m, d);
   return d;
 }
 

@@ -17,6 +17,8 @@
 #include <optional>
 
 #include "build_cache.hpp"
+#include "compare.hpp"
+#include "plot.hpp"
 #include "pipeline.hpp"
 
 #ifndef TFEM_SOURCE_DIR
@@ -236,6 +238,9 @@ int main(int argc, char** argv) {
   run->add_option("--scan", scan,
                   "NAME=FROM:TO:COUNT: run COUNT values of a parameter or an initial value with one compiled "
                   "stepper; one row per value in DIR/scan.csv");
+  double dt_out = 0.0;
+  run->add_option("--dt-out", dt_out,
+                  "write the state at t0, t0 + DT, ... from each element's polynomial (no extra steps)");
   std::size_t every = 1;
   run->add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always; default 1)");
   run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
@@ -250,6 +255,30 @@ int main(int argc, char** argv) {
   int halvings = 0;
   run->add_option("--retry-halvings", halvings,
                   "retry a failed element as two halves, up to N times nested (default 0: off; counted in summary.json)");
+
+  // compare: several schemes on one scene. The default (and `tfem run` without a model):
+  // the paper's section 5.2 point, the double pendulum with the midpoint rule, 3-point
+  // Gauss and the energy-conserving rule (47) side by side.
+  std::string compare_schemes_text = "midpoint,gauss:3,discrete-gradient", compare_reference, compare_out;
+  std::string compare_model;
+  double compare_h = NAN, compare_T = NAN;
+  auto* cmp = app.add_subcommand("compare", "run several schemes on one scene: a table and a plot of |H - H0|");
+  cmp->add_option("model", compare_model, "model file (default: the double pendulum of paper section 5.2)");
+  cmp->add_option("--schemes", compare_schemes_text,
+                  "comma-separated QUADRATURE or k=K:QUADRATURE (default: midpoint,gauss:3,discrete-gradient)");
+  cmp->add_option("--h", compare_h, "time step (default: the model's [scene] h)");
+  cmp->add_option("--T", compare_T, "end time (default: the model's [scene] T)");
+  cmp->add_option("--reference", compare_reference,
+                  "a scheme (e.g. k=6:gauss:6) run with h/16: adds the final error of each scheme against it");
+  cmp->add_option("--out", compare_out, "output directory (default: tfem-out/MODEL-compare)");
+  std::vector<std::string> compare_sets;
+  cmp->add_option("--set", compare_sets, "NAME=VALUE: a model parameter for every run (repeatable)");
+  bool compare_quiet = false;
+  cmp->add_flag("--quiet", compare_quiet, "print only errors");
+
+  std::string plot_dir;
+  auto* plt = app.add_subcommand("plot", "PNGs of a run (coordinates, phase portrait, |H - H0|, invariants) with gnuplot");
+  plt->add_option("dir", plot_dir, "the output folder of a tfem run (trajectory.csv)")->required();
 
   int tk = 1;
   std::string tquad;
@@ -326,9 +355,32 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*tab) return cmd_tableau(tk, tquad, json);
+    if (*plt) return plot_run(plot_dir);
+    // `tfem run` with no model at all: the default comparison (into tfem-out/double_pendulum).
+    const bool default_scene = (*run || app.get_subcommands().empty()) && model_path.empty();
+    if (*cmp || default_scene) {
+      const std::string path =
+          !compare_model.empty() ? compare_model : std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml";
+      const model cm = read_model_file(path);
+      compare_request req;
+      req.schemes = parse_scheme_list(compare_schemes_text);
+      req.reference = compare_reference;
+      req.sets = *cmp ? compare_sets : sets;
+      req.quiet = *cmp ? compare_quiet : quiet;
+      const double given_h = *cmp ? compare_h : (run->count("--h") ? h : NAN);
+      const double given_T = *cmp ? compare_T : (run->count("--T") ? T : NAN);
+      if (std::isnan(given_h) && !cm.defaults.h) return fail(cm.file + ": [scene] h: missing; give --h");
+      if (std::isnan(given_T) && !cm.defaults.T) return fail(cm.file + ": [scene] T: missing; give --T");
+      req.h = std::isnan(given_h) ? *cm.defaults.h : given_h;
+      req.T = std::isnan(given_T) ? *cm.defaults.T : given_T;
+      if (!(req.h > 0) || !std::isfinite(req.h)) return fail("--h: the time step must be a positive finite number");
+      if (!(req.T >= 0) || !std::isfinite(req.T)) return fail("--T: the end time must be a finite number >= 0");
+      const std::string stem = std::filesystem::path(path).stem().string();
+      req.out_dir = *cmp ? (compare_out.empty() ? "tfem-out/" + stem + "-compare" : compare_out)
+                         : (run->count("--out") ? out_dir : "tfem-out/" + stem);
+      return compare_schemes(cm, *cmp && !compare_model.empty() ? compare_model : path, req);
+    }
     if (*tabs) return cmd_tables(tables_k, json);
-    const bool running = *run || app.get_subcommands().empty();
-    if (running && model_path.empty()) model_path = std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml";
     if (model_path.empty()) {
       std::cout << app.help();
       return 2;
@@ -419,6 +471,11 @@ int main(int argc, char** argv) {
     for (const auto& a : initials) args.insert(args.end(), {"--initial", a});
     if (every != 1) args.insert(args.end(), {"--every", std::to_string(every)});
     if (!scan.empty()) args.insert(args.end(), {"--scan", scan});
+    if (run->count("--dt-out")) {
+      char dt_text[40];
+      std::snprintf(dt_text, sizeof dt_text, "%.17g", dt_out);
+      args.insert(args.end(), {"--dt-out", dt_text});
+    }
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;
     for (auto& a : args) cargs.push_back(a.data());

@@ -146,6 +146,16 @@ class reader {
     m.file = file_;
     only_keys(root, "", {"name", "title", "hamiltonian", "parameters", "coordinates", "natural",
                          "invariants", "initial", "scene"});
+    // TOML puts every key after a [table] header into that table: a top-level key written
+    // below one lands there (and `hamiltonian` was then reported missing).
+    for (const auto& [table, value] : root.as_table()) {
+      if (!value.is_table() || table == "invariants") continue;  // invariants are named by the user
+      for (const char* top : {"name", "title", "hamiltonian"})
+        if (value.as_table().count(top))
+          fail("[" + table + "] " + top, std::string("'") + top +
+                                             "' is a top-level key: TOML puts every key below a [table] header into "
+                                             "that table, so write it above [" + table + "] (before the first table)");
+    }
 
     const toml::value* name = find(root, "name");
     if (!name) fail("name", "missing (the model's name, [a-z][a-z0-9_]*)");
@@ -203,22 +213,37 @@ class reader {
       m.hamiltonian = string_at(*ham, "hamiltonian");
     } else {
       if (!nat->is_table()) fail("[natural]", "expected a table");
-      only_keys(*nat, "[natural]", {"mass_matrix", "potential"});
+      only_keys(*nat, "[natural]", {"mass_matrix", "mass_diagonal", "potential"});
       m.form = dynamics_form::natural;
       const auto* mm = find(*nat, "mass_matrix");
+      const auto* md = find(*nat, "mass_diagonal");
       const auto* pot = find(*nat, "potential");
-      if (!mm) fail("[natural] mass_matrix", "missing");
+      if (mm && md) fail("[natural] mass_diagonal", "give either mass_matrix or mass_diagonal, not both");
+      if (!mm && !md) fail("[natural] mass_matrix", "missing (or give its diagonal as mass_diagonal)");
       if (!pot) fail("[natural] potential", "missing");
       m.potential = string_at(*pot, "[natural] potential");
-      if (!mm->is_array() || mm->as_array().size() != n)
-        fail("[natural] mass_matrix", "expected " + std::to_string(n) + " rows (one per coordinate)");
-      std::size_t r = 0;
-      for (const auto& row : mm->as_array()) {
-        const std::string key = "[natural] mass_matrix[" + std::to_string(r++) + "]";
-        auto entries = string_array(row, key);
-        if (entries.size() != n)
-          fail(key, "expected " + std::to_string(n) + " entries, got " + std::to_string(entries.size()));
-        m.mass_matrix.push_back(entries);
+      if (md) {
+        // A diagonal M by its diagonal: n entries instead of n^2.
+        const auto diagonal = string_array(*md, "[natural] mass_diagonal");
+        if (diagonal.size() != n)
+          fail("[natural] mass_diagonal", "expected " + std::to_string(n) + " entries (one per coordinate), got " +
+                                              std::to_string(diagonal.size()));
+        for (std::size_t i = 0; i < n; ++i) {
+          std::vector<std::string> row(n, "0");
+          row[i] = diagonal[i];
+          m.mass_matrix.push_back(row);
+        }
+      } else {
+        if (!mm->is_array() || mm->as_array().size() != n)
+          fail("[natural] mass_matrix", "expected " + std::to_string(n) + " rows (one per coordinate)");
+        std::size_t r = 0;
+        for (const auto& row : mm->as_array()) {
+          const std::string key = "[natural] mass_matrix[" + std::to_string(r++) + "]";
+          auto entries = string_array(row, key);
+          if (entries.size() != n)
+            fail(key, "expected " + std::to_string(n) + " entries, got " + std::to_string(entries.size()));
+          m.mass_matrix.push_back(entries);
+        }
       }
     }
 

@@ -457,6 +457,10 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
                  "this one compiled stepper; one row per value in DIR/scan.csv (no trajectory)");
   app.add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always)")
       ->capture_default_str();
+  double dt_out = 0.0;
+  auto* dt_option = app.add_option("--dt-out", dt_out,
+                                   "write the state at t0, t0 + DT, ... (from each element's polynomial, no extra "
+                                   "steps) and at the last node, instead of every node");
   app.add_flag("--quiet", quiet, "no summary or progress output");
   bool no_refinement = false;
   app.add_flag("--no-refinement", no_refinement,
@@ -496,6 +500,9 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   if (options.max_iterations < 1) return error("--max-iterations must be at least 1");
   if (options.max_sweeps < 1) return error("--max-sweeps must be at least 1");
   if (every < 1) return error("--every must be at least 1");
+  if (dt_option->count() > 0 && !(std::isfinite(dt_out) && dt_out > 0))
+    return error("--dt-out must be a positive finite number, got " + text_g(dt_out));
+  if (dt_option->count() > 0 && every != 1) return error("--dt-out and --every are mutually exclusive");
   if (!parse_iteration(iteration_name.c_str(), options.iteration))
     return error("--iteration: expected fixed-point, simplified-newton, newton or auto, got '" + iteration_name + "'");
   if (!scheme.supports(options.iteration))
@@ -562,6 +569,7 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.options = options;
   request.retry = retry;
   request.extended_refinement = !no_refinement;
+  request.dt_out = dt_out;
 
   if (!scan_text.empty()) {
     try {
@@ -629,6 +637,7 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     summary["parameters"] = parameters;
     summary["initial_state"] = initial;
     summary["output_every"] = every;
+    summary["output_dt"] = dt_out > 0 ? nlohmann::json(dt_out) : nlohmann::json(nullptr);
     summary["output_rows"] = rows;
     summary["wall_seconds"] = outcome.wall_seconds;
     summary["ns_per_step"] = std::isfinite(ns_per_step) ? nlohmann::json(ns_per_step) : nlohmann::json(nullptr);

@@ -2,7 +2,9 @@
 // by integrate_const / integrate_times, with the energy monitor, behind the virtual
 // interface the prebuilt runner library calls.
 #pragma once
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -71,16 +73,50 @@ class scheme_adapter final : public scheme_runner {
     stepper_type stepper(P, request.options);
     if (!request.extended_refinement) stepper.set_extended_refinement(false);
     energy_monitor<Scheme> energy(P);
-    auto observer = [&](const typename stepper_type::state_type& state, double t) {
+    auto emit = [&](const typename stepper_type::state_type& state, double t) {
       std::array<double, Scheme::n_invariants> invariants{};
       Scheme::invariants(P, state.data(), invariants.data());
       sink(t, state.data(), Scheme::hamiltonian(P, state.data()), invariants.data());
+    };
+    // Dense output: the requested times t0 + i dt_out inside each element come from its
+    // polynomial z(alpha) = sum_I M_I(alpha) z_I (43), alpha = (t - t_n) / h_n; a requested
+    // time on a node (to 1e-12 relative) is the node itself.
+    const double dt = request.dt_out;
+    std::size_t next = 0;  // index i of the next requested time t0 + i dt
+    double t_last = request.t0, t_emitted = NAN;
+    auto requested = [&](std::size_t i) { return request.t0 + double(i) * dt; };
+    auto observer = [&](const typename stepper_type::state_type& state, double t) {
       energy(state, t);
+      if (!(dt > 0)) {
+        emit(state, t);
+      } else if (next == 0) {
+        emit(state, t);
+        t_emitted = t;
+        next = 1;
+      } else {
+        const double tol = 1e-12 * std::fmax(1.0, std::fabs(t));
+        const auto& nodes = stepper.last_element();
+        while (requested(next) < t - tol) {
+          double M[Scheme::k + 1];
+          Scheme::shape((requested(next) - t_last) / (t - t_last), M);
+          typename stepper_type::state_type zi = stepper_type::state_type::Zero();
+          for (int I = 0; I <= Scheme::k; ++I) zi += M[I] * nodes.col(I);
+          emit(zi, requested(next));
+          ++next;
+        }
+        if (std::fabs(requested(next) - t) <= tol) {
+          emit(state, t);
+          t_emitted = t;
+          ++next;
+        }
+      }
+      t_last = t;
     };
     const auto start = std::chrono::steady_clock::now();
     out.result = request.nodes
                      ? integrate_times(stepper, z, request.nodes->cbegin(), request.nodes->cend(), observer, request.retry)
                      : integrate_const(stepper, z, request.t0, request.T, request.h, observer, request.retry);
+    if (dt > 0 && t_emitted != t_last) emit(z, t_last);  // the last node, always
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.H0 = energy.H0();
     out.H_final = energy.H_final();

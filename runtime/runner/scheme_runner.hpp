@@ -33,6 +33,9 @@ struct run_request {
   bool extended_refinement = true;
   std::vector<double> parameters;       // one per parameter_names entry
   std::vector<double> initial_state;    // empty: the model's [initial] at these parameters
+  // > 0: the sink receives the state at t0, t0 + dt_out, ... (from each element's
+  // polynomial (43), not from extra steps) and at the last node, instead of every node.
+  double dt_out = 0.0;
 };
 
 // What a run produced; the energy figures are those of energy_monitor (observers.hpp).

@@ -10,7 +10,8 @@
 
 namespace tfem {
 
-struct integrate_result {
+// [[nodiscard]]: a loop that ignores a failed integration would go on from a stale state.
+struct [[nodiscard]] integrate_result {
   newton_status status = newton_status::converged;
   std::size_t steps = 0;              // successful steps
   std::size_t newton_iterations = 0;  // linear solves over all steps, including a failed last one

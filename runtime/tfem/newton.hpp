@@ -51,7 +51,8 @@ inline const char* to_string(newton_status s) {
   return "unknown";
 }
 
-struct step_report {
+// [[nodiscard]]: a step whose report is ignored may have failed unnoticed.
+struct [[nodiscard]] step_report {
   newton_status status = newton_status::converged;
   iteration_kind used = iteration_kind::newton;  // the iteration that produced this outcome
   int iterations = 0;           // linear solves (Newton, simplified Newton); 0 for the fixed point

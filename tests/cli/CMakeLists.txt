@@ -10,3 +10,8 @@ gtest_discover_tests(test_cli PROPERTIES TIMEOUT 600)
 add_executable(test_run_inputs test_run_inputs.cpp)
 tfem_add_end_to_end_test(test_run_inputs)
 gtest_discover_tests(test_run_inputs PROPERTIES TIMEOUT 600)
+
+# tfem compare and tfem plot (gnuplot for the PNGs).
+add_executable(test_compare_plot test_compare_plot.cpp)
+tfem_add_end_to_end_test(test_compare_plot)
+gtest_discover_tests(test_compare_plot PROPERTIES TIMEOUT 600)

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <cstdio>
 #include <set>
+#include <utility>
+#include <vector>
 #include <sstream>
 #include <string>
 
@@ -99,6 +102,49 @@ TEST(RunInputs, EveryWritesEveryNthNodeAndTheLastOne) {
   EXPECT_EQ(j["output_rows"], 13);
   EXPECT_EQ(j["output_every"], 7);
   EXPECT_EQ(j["steps"], 80);
+}
+
+// --dt-out: values between the nodes from the element polynomial (43), the nodes themselves
+// unchanged. cG(3) gauss:3 at h = 0.1: the polynomial's error inside an element is
+// O(h^(k+1)); against a run with h = 0.005 (whose nodes include the output times).
+TEST(RunInputs, DtOutEvaluatesTheElementPolynomial) {
+  const std::string dense = work + "/inputs_dense", nodes = work + "/inputs_nodes", fine = work + "/inputs_fine";
+  const std::string scheme = " run models/pendulum.toml --k 3 --quadrature gauss:3 --T 1 --quiet";
+  for (const auto& [dir, extra] : std::vector<std::pair<std::string, std::string>>{
+           {dense, " --h 0.1 --dt-out 0.05"}, {nodes, " --h 0.1"}, {fine, " --h 0.005"}}) {
+    const auto r = sh(tfem + scheme + extra + " --out " + dir);
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  auto rows = [](const std::string& dir) {
+    std::vector<std::vector<double>> out;
+    std::istringstream in(tfem_test::read_file(dir + "/trajectory.csv"));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<double> v;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+      out.push_back(v);
+    }
+    return out;
+  };
+  const auto d = rows(dense), n = rows(nodes), f = rows(fine);
+  ASSERT_EQ(d.size(), 21u);  // t = 0, 0.05, ..., 1
+  ASSERT_EQ(n.size(), 11u);
+  ASSERT_EQ(f.size(), 201u);
+  double worst = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    EXPECT_NEAR(d[i][0], 0.05 * double(i), 1e-15) << i;
+    if (i % 2 == 0) {
+      EXPECT_EQ(d[i], n[i / 2]) << "node row " << i;  // a node is the node, bit for bit
+    } else {
+      for (int c = 1; c <= 2; ++c) worst = std::fmax(worst, std::fabs(d[i][c] - f[10 * i][c]));
+    }
+  }
+  std::printf("dense output: max |z(t) - z_fine(t)| between nodes = %.2e\n", worst);
+  // Measured 6.1e-5 (h^4 = 1e-4 times the solution's scale); the bound leaves a factor 3.
+  EXPECT_LT(worst, 2e-4);
+  EXPECT_EQ(summary(dense)["output_dt"], 0.05);
 }
 
 // The midpoint rule at h = 0.5 on the pendulum from q = 1 (H0 = -5.3): a relative energy

@@ -100,6 +100,36 @@ TEST(Model, PowerWrittenAsDoubleStarGetsAHint) {
   }
 }
 
+// mass_diagonal = [...] is the diagonal mass matrix written by its diagonal.
+TEST(Model, MassDiagonalIsTheDiagonalMassMatrix) {
+  const std::string natural = R"(
+name = "two"
+[parameters]
+m1 = 2.0
+m2 = 3.0
+[coordinates]
+q = ["x", "y"]
+p = ["px", "py"]
+[natural]
+MASS
+potential = "x^2 + y^2"
+[initial]
+q = [1, 0]
+p = [0, 1]
+)";
+  const auto by_diagonal =
+      tfem::read_model_string(replace(natural, "MASS", "mass_diagonal = [\"m1\", \"m2\"]"), "d.toml");
+  const auto by_matrix = tfem::read_model_string(
+      replace(natural, "MASS", "mass_matrix = [[\"m1\", \"0\"], [\"0\", \"m2\"]]"), "m.toml");
+  EXPECT_EQ(by_diagonal.mass_matrix, by_matrix.mass_matrix);
+  expect_error(replace(natural, "MASS", "mass_diagonal = [\"m1\"]"), {"[natural] mass_diagonal", "expected 2 entries"});
+  expect_error(replace(natural, "MASS", "mass_diagonal = [\"m1\", \"m2\"]\nmass_matrix = [[\"1\", \"0\"], [\"0\", \"1\"]]"),
+               {"[natural] mass_diagonal", "not both"});
+  // Refused before any code is generated: M = diag(m1, -1) is not positive definite.
+  expect_error(replace(natural, "MASS", "mass_diagonal = [\"m1\", \"-1\"]"),
+               {"[natural] mass_matrix", "not positive definite (it is constant)", "order 2 is -2"});
+}
+
 TEST(Model, MissingFileIsAnError) {
   EXPECT_THROW(tfem::read_model_file("/nonexistent/model.toml"), tfem::input_error);
 }

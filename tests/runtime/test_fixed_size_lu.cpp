@@ -87,7 +87,9 @@ void expect_complex_solves(unsigned seed, int trials) {
 TEST(FixedSizeLu, ComplexSystemsAreSolved) {
   expect_complex_solves<1>(101, 20);
   expect_complex_solves<3>(103, 100);
+#ifndef TFEM_LU_TEST_FEW_SIZES
   expect_complex_solves<12>(112, 50);  // unrolled
+#endif
   expect_complex_solves<20>(120, 20);  // loops
 }
 

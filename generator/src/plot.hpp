@@ -1,0 +1,13 @@
+// `tfem plot DIR`: PNGs of a run's trajectory.csv with gnuplot: the coordinates over time,
+// the phase portrait of each degree of freedom, |H - H0| over time and each invariant's
+// drift.
+#pragma once
+#include <string>
+
+namespace tfem {
+
+// Writes DIR/plot.gp and runs gnuplot in DIR; returns 0, or 2 with a one-line error on
+// stderr (no trajectory.csv, or gnuplot missing or failing).
+int plot_run(const std::string& dir);
+
+}  // namespace tfem
