@@ -157,9 +157,8 @@ int compare_schemes(const model& m, const std::string& model_path, const compare
   csv << ",ns_per_step,linear_solves_per_step,fixed_point_sweeps_per_step\n";
   head += " ns per step | solves per step | sweeps per step | status |";
   std::string rule = "|";
-  for (char c : head)
-    if (c == '|') rule += " --- |";
-  rule = rule.substr(0, rule.size() - 6);
+  for (std::size_t c = 1; c < head.size(); ++c)  // one " --- |" per column: an unescaped '|' after the first
+    if (head[c] == '|' && head[c - 1] != '\\') rule += " --- |";
   md << "# " << m.name << ": " << results.size() << " schemes, h = " << format(request.h, "%g") << ", T = "
      << format(request.T, "%g") << "\n\n";
   md << "Command: `tfem compare " << model_path << " ...` (this folder's energy.gp plots |H - H0| over time).";

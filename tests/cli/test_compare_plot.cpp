@@ -62,7 +62,19 @@ TEST(Compare, TableReferenceErrorAndEnergyPlot) {
   EXPECT_GT(e_midpoint, 1e-4);
   EXPECT_LT(e_gauss2, 1e-2 * e_midpoint);
   EXPECT_GT(std::stod(rows[2].at("ns_per_step")), 0.0);
-  EXPECT_TRUE(fs::exists(dir + "/compare.md"));
+  // compare.md is a well-formed Markdown table: as many "---" as cells in a row.
+  std::istringstream md(tfem_test::read_file(dir + "/compare.md"));
+  std::string line, rule_line, row_line;
+  while (std::getline(md, line)) {
+    if (line.rfind("| ---", 0) == 0) rule_line = line;
+    else if (line.rfind("| midpoint", 0) == 0) row_line = line;
+  }
+  auto count = [](const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (auto p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(rule_line, "---"), count(row_line, "|") - 1) << rule_line << "\n" << row_line;
   EXPECT_TRUE(is_png(dir + "/energy.png")) << r.out;
   EXPECT_TRUE(fs::exists(dir + "/midpoint/trajectory.csv"));
   EXPECT_TRUE(fs::exists(dir + "/k_2_gauss_2/summary.json"));
