@@ -2,6 +2,7 @@
 # `tfem` command line on top.
 add_library(tfem_generator STATIC
   src/model.cpp
+  src/indexed.cpp
   src/derive.cpp
   src/element.cpp
   src/quadrature.cpp

@@ -93,7 +93,10 @@ class expression_reader {
           if (!t.count(kv.first)) {
             std::string why = table_.count(kv.first)
                                   ? "'" + kv.first + "' may not appear here (only " + allowed_what + ")"
-                                  : "unknown name '" + kv.first + "' (not a declared coordinate, momentum or parameter)";
+                                  : "unknown name '" + kv.first + "' (not a declared coordinate, momentum or parameter" +
+                                        (table_.count(kv.first + "0") ? "; the array parameter " + kv.first + " is " +
+                                                                            kv.first + "0, " + kv.first + "1, ...)"
+                                                                      : std::string(")"));
             throw input_error(m_.file, key, why);
           }
       } catch (const input_error&) {

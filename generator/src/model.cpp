@@ -1,5 +1,7 @@
 #include "model.hpp"
 
+#include "indexed.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -85,6 +87,20 @@ class reader {
   // decimal text that reads back as the same double: 0.1 is read as if written "0.1", not
   // as the 17 digits of the binary double nearest to it.
   std::string string_at(const toml::value& v, const std::string& key) const {
+    return expanded(raw_string_at(v, key), key, {});
+  }
+
+  // The sums and placeholders of [indices] expanded (indexed.hpp), errors at `key`.
+  std::string expanded(const std::string& text, const std::string& key, const std::map<std::string, int>& values) const {
+    if (text.find_first_of("{s") == std::string::npos) return text;
+    try {
+      return expand_indexed(text, indices_, values);
+    } catch (const std::invalid_argument& e) {
+      fail(key, e.what());
+    }
+  }
+
+  std::string raw_string_at(const toml::value& v, const std::string& key) const {
     if (v.is_integer()) return std::to_string(v.as_integer());
     if (v.is_floating()) {
       const double x = v.as_floating();
@@ -114,23 +130,41 @@ class reader {
 
   std::vector<std::string> string_array(const toml::value& v, const std::string& key) const {
     if (!v.is_array()) fail(key, std::string("expected an array of expressions, got ") + type_name(v));
-    std::vector<std::string> out;
+    std::vector<std::string> raw;
     std::size_t i = 0;
-    for (const auto& e : v.as_array())
-      out.push_back(string_at(e, key + "[" + std::to_string(i++) + "]"));
-    return out;
+    for (const auto& e : v.as_array()) raw.push_back(raw_string_at(e, key + "[" + std::to_string(i++) + "]"));
+    return repeated(raw, key);
   }
 
   // Names ([coordinates]): strings only.
   std::vector<std::string> name_array(const toml::value& v, const std::string& key) const {
     if (!v.is_array()) fail(key, std::string("expected an array of strings, got ") + type_name(v));
-    std::vector<std::string> out;
+    std::vector<std::string> raw;
     std::size_t i = 0;
     for (const auto& e : v.as_array()) {
       const std::string k = key + "[" + std::to_string(i++) + "]";
       if (!e.is_string()) fail(k, std::string("expected a string, got ") + type_name(e));
-      out.push_back(string_at(e, k));
+      raw.push_back(raw_string_at(e, k));
     }
+    return repeated(raw, key);
+  }
+
+  // An array whose entries mention an index {b} is a block repeated for b = 0, 1, ...
+  std::vector<std::string> repeated(const std::vector<std::string>& raw, const std::string& key) const {
+    std::string index;
+    try {
+      index = array_index(raw, indices_);
+    } catch (const std::invalid_argument& e) {
+      fail(key, e.what());
+    }
+    std::vector<std::string> out;
+    const int count = index.empty() ? 1 : indices_.at(index);
+    for (int b = 0; b < count; ++b)
+      for (std::size_t i = 0; i < raw.size(); ++i) {
+        std::map<std::string, int> values;
+        if (!index.empty()) values[index] = b;
+        out.push_back(expanded(raw[i], key + "[" + std::to_string(i) + "]", values));
+      }
     return out;
   }
 
@@ -144,7 +178,7 @@ class reader {
   model read(const toml::value& root) const {
     model m;
     m.file = file_;
-    only_keys(root, "", {"name", "title", "hamiltonian", "parameters", "coordinates", "natural",
+    only_keys(root, "", {"name", "title", "hamiltonian", "indices", "parameters", "coordinates", "natural",
                          "invariants", "initial", "scene"});
     // TOML puts every key after a [table] header into that table: a top-level key written
     // below one lands there (and `hamiltonian` was then reported missing).
@@ -171,6 +205,20 @@ class reader {
       if (!taken.insert(s).second) fail(key, "'" + s + "' is declared twice");
     };
 
+    // [indices] first: the other tables may be written in terms of them (indexed.hpp).
+    indices_.clear();
+    if (const auto* ind = find(root, "indices")) {
+      if (!ind->is_table()) fail("[indices]", "expected a table");
+      for (const auto& kv : ind->as_table()) {
+        const std::string key = "[indices] " + kv.first;
+        claim(kv.first, key);
+        if (!kv.second.is_integer()) fail(key, std::string("expected an integer count, got ") + type_name(kv.second));
+        const auto count = kv.second.as_integer();
+        if (count < 1 || count > 100000) fail(key, "the count must be between 1 and 100000");
+        indices_[kv.first] = static_cast<int>(count);
+      }
+    }
+
     if (const auto* params = find(root, "parameters")) {
       if (!params->is_table()) fail("parameters", "expected a table");
       // toml11 keeps tables unordered; sort by name so that generated code is reproducible.
@@ -178,6 +226,16 @@ class reader {
       for (const auto& kv : params->as_table()) sorted[kv.first] = &kv.second;
       for (const auto& kv : sorted) {
         const std::string key = "[parameters] " + kv.first;
+        if (kv.second->is_array()) {  // m = [a, b, ...] is m0 = a, m1 = b, ...
+          std::size_t i = 0;
+          for (const auto& e : kv.second->as_array()) {
+            const std::string name = kv.first + std::to_string(i), k = key + "[" + std::to_string(i++) + "]";
+            claim(name, k);
+            m.parameters.push_back({name, number_at(e, k)});
+          }
+          if (i == 0) fail(key, "an empty array");
+          continue;
+        }
         claim(kv.first, key);
         m.parameters.push_back({kv.first, number_at(*kv.second, key)});
       }
@@ -303,6 +361,7 @@ class reader {
 
  private:
   std::string file_;
+  mutable index_ranges indices_;  // [indices], read first by read()
 };
 
 std::string first_line(const std::string& s) {

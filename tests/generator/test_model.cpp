@@ -4,6 +4,7 @@
 
 #include "derive.hpp"
 #include "model.hpp"
+#include "pipeline.hpp"
 
 namespace {
 
@@ -128,6 +129,86 @@ p = [0, 1]
   // Refused before any code is generated: M = diag(m1, -1) is not positive definite.
   expect_error(replace(natural, "MASS", "mass_diagonal = [\"m1\", \"-1\"]"),
                {"[natural] mass_matrix", "not positive definite (it is constant)", "order 2 is -2"});
+}
+
+// [indices]: arrays repeated over an index, sums over values and pairs, parameter arrays.
+// The expanded model derives to the same potential as the one written out by hand.
+TEST(Model, IndexedFamiliesExpandToTheWrittenOutModel) {
+  const std::string indexed = R"toml(
+name = "chain"
+[indices]
+body = 3
+[parameters]
+k = 2.0
+m = [1.0, 2.0, 3.0]
+[coordinates]
+q = ["x{body}", "y{body}"]
+p = ["px{body}", "py{body}"]
+[natural]
+mass_diagonal = ["m{body}", "m{body}"]
+potential = "k*sum(i in body, x{i}^2) - sum(i < j in body, m{i}*m{j}/sqrt((x{i} - x{j})^2 + (y{i} - y{j})^2))"
+[initial]
+q = [0, 1, 1, 0, 2, 1]
+p = ["0", "m{body}"]
+)toml";
+  const std::string explicit_model = R"toml(
+name = "chain"
+[parameters]
+k = 2.0
+m0 = 1.0
+m1 = 2.0
+m2 = 3.0
+[coordinates]
+q = ["x0", "y0", "x1", "y1", "x2", "y2"]
+p = ["px0", "py0", "px1", "py1", "px2", "py2"]
+[natural]
+mass_diagonal = ["m0", "m0", "m1", "m1", "m2", "m2"]
+potential = "k*(x0^2 + x1^2 + x2^2) - m0*m1/sqrt((x0 - x1)^2 + (y0 - y1)^2) - m0*m2/sqrt((x0 - x2)^2 + (y0 - y2)^2) - m1*m2/sqrt((x1 - x2)^2 + (y1 - y2)^2)"
+[initial]
+q = [0, 1, 1, 0, 2, 1]
+p = ["0", "m0", "0", "m1", "0", "m2"]
+)toml";
+  const auto a = tfem::read_model_string(indexed, "indexed.toml");
+  const auto b = tfem::read_model_string(explicit_model, "explicit.toml");
+  EXPECT_EQ(a.q_names, b.q_names);
+  EXPECT_EQ(a.p_names, b.p_names);
+  EXPECT_EQ(a.mass_matrix, b.mass_matrix);
+  EXPECT_EQ(a.initial_p, b.initial_p);
+  ASSERT_EQ(a.parameters.size(), 4u);
+  EXPECT_EQ(a.parameters[1].name, "m0");
+  EXPECT_EQ(a.parameters[3].value, 3.0);
+  // The same stepper, to the byte (each derive has its own GiNaC symbols, so the
+  // expressions themselves cannot be compared).
+  const auto q = tfem::parse_quadrature("gauss:2");
+  EXPECT_EQ(tfem::generate(a, 2, q, "chain.toml").header, tfem::generate(b, 2, q, "chain.toml").header);
+  // Errors name the key.
+  expect_error(replace(indexed, "sum(i in body, x{i}^2)", "sum(i in bodies, x{i}^2)"),
+               {"[natural] potential", "'bodies' is not an index of [indices]"});
+  expect_error(replace(indexed, "sum(i in body, x{i}^2)", "x{i}^2"), {"[natural] potential", "{i}: not a summation index"});
+  expect_error(replace(indexed, "body = 3", "body = 0"), {"[indices] body", "between 1 and 100000"});
+}
+
+TEST(Model, IndexedArrayErrorsNameTheKey) {
+  const std::string base = R"toml(
+name = "two"
+[indices]
+a = 2
+b = 2
+[coordinates]
+q = ["x{a}"]
+p = ["p{a}"]
+[natural]
+mass_diagonal = ["1", "1"]
+potential = "sum(i in a, x{i}^2)"
+[initial]
+q = [0, 1]
+p = [0, 0]
+)toml";
+  EXPECT_NO_THROW(tfem::derive(tfem::read_model_string(base, "ok.toml")));
+  expect_error(replace(base, "q = [\"x{a}\"]", "q = [\"x{a}\", \"y{b}\"]"),
+               {"[coordinates] q", "several indices"});
+  expect_error(replace(base, "sum(i in a, x{i}^2)", "sum(i in a x{i}^2)"), {"[natural] potential", "expected sum("});
+  expect_error(replace(base, "sum(i in a, x{i}^2)", "sum(i in a, x{i^2)"), {"[natural] potential"});
 }
 
 TEST(Model, MissingFileIsAnError) {
