@@ -8,6 +8,7 @@ add_library(tfem_generator STATIC
   src/quadrature.cpp
   src/scheme.cpp
   src/cse.cpp
+  src/cxx_names.cpp
   src/emit.cpp
   src/emit_kernels.cpp
   src/emit_forms.cpp

@@ -1,5 +1,7 @@
 #include "emit_writer.hpp"
 
+#include "cxx_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -34,7 +36,7 @@ std::string entry_literal(const ex& e) {
   return cxx_literal(GiNaC::numeric(to_double(e)));
 }
 
-symbol_namer::symbol_namer(const derived_model& m) {
+symbol_namer::symbol_namer(const derived_model& m, bool natural_kernel) : natural_kernel_(natural_kernel) {
   for (std::size_t i = 0; i < m.n; ++i) {
     index_[m.q[i].get_name()] = static_cast<int>(i);
     index_[m.p[i].get_name()] = static_cast<int>(m.n + i);
@@ -45,9 +47,9 @@ symbol_namer::symbol_namer(const derived_model& m) {
 std::function<std::string(const GiNaC::symbol&)> symbol_namer::callback() {
   return [this](const GiNaC::symbol& s) {
     const std::string name = s.get_name();
-    if (params_.count(name)) return "P." + name;
+    if (params_.count(name)) return "P." + cxx_member(name);
     used_.insert(name);
-    return name;
+    return cxx_local(name, natural_kernel_);
   };
 }
 
@@ -58,7 +60,7 @@ std::string symbol_namer::declarations(const std::string& indent, const std::str
   std::sort(v.begin(), v.end());
   std::string out;
   for (const auto& [i, name] : v)
-    out += indent + "const " + type + " " + name + " = " + array + "[" + std::to_string(i) + "];\n";
+    out += indent + "const " + type + " " + cxx_local(name, natural_kernel_) + " = " + array + "[" + std::to_string(i) + "];\n";
   return out;
 }
 
@@ -216,13 +218,13 @@ void header_writer::sizes() {
 void header_writer::parameters() {
   out_ << "  // Model parameters, defaults from the model file.\n  struct parameters {\n";
   for (const auto& p : m_.source.parameters)
-    out_ << "    double " << p.name << " = " << cxx_literal(GiNaC::numeric(p.value)) << ";\n";
+    out_ << "    double " << cxx_member(p.name) << " = " << cxx_literal(GiNaC::numeric(p.value)) << ";\n";
   out_ << "  };\n";
   // Names and members, so that a runner sets parameters by name (tfem run --set).
   std::vector<std::string> names, members;
   for (const auto& p : m_.source.parameters) {
     names.push_back("\"" + p.name + "\"");
-    members.push_back("&parameters::" + p.name);
+    members.push_back("&parameters::" + cxx_member(p.name));
   }
   out_ << "  static constexpr int n_parameters = " << names.size() << ";\n"
        << "  static constexpr std::array<const char*, n_parameters> parameter_names{" << join(names, ", ") << "};\n"

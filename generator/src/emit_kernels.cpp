@@ -336,7 +336,7 @@ void header_writer::natural_function_small(const natural_structure& st, const st
 // what: 0 hamiltonian, 1 gradient, 2 gradient_hessian
 void header_writer::natural_function(const natural_structure& st, const std::vector<hessian_entry>& pat, int what) {
   const int n = n_;
-  symbol_namer names(m_);
+  symbol_namer names(m_, true);
   cse_program prog(names.callback());
   std::vector<ex> exprs;
   std::vector<std::string> targets;

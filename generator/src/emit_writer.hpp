@@ -29,7 +29,8 @@ std::vector<std::vector<ex>> rows_of(const GiNaC::matrix& m);
 // Collects the symbols an expression set uses, so that only those are declared.
 class symbol_namer {
  public:
-  explicit symbol_namer(const derived_model& m);
+  // natural_kernel: the names are for a natural-form kernel with n > 3 (cxx_names.hpp).
+  explicit symbol_namer(const derived_model& m, bool natural_kernel = false);
   std::function<std::string(const GiNaC::symbol&)> callback();
   // "const double q1 = z[0];" for each used state variable.
   std::string declarations(const std::string& indent, const std::string& array = "z",
@@ -39,6 +40,7 @@ class symbol_namer {
   std::map<std::string, int> index_;
   std::set<std::string> params_;
   std::set<std::string> used_;
+  bool natural_kernel_ = false;
 };
 
 struct hessian_entry {

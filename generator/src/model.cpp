@@ -40,19 +40,14 @@ std::string shortest_decimal(double x) {
   return buf;
 }
 
+// Reserved: what the expression syntax gives a meaning (pi, I, the functions), the CSE
+// temporaries t_0, t_1, ... and names ending in '_' (the generator's own, and its renaming
+// of model names that clash with C++ or with the emitter's identifiers, cxx_names.hpp:
+// R, K, h, g, int, ... are ordinary names).
 bool is_reserved(const std::string& s) {
   static const std::set<std::string> reserved = {
       "pi", "Pi", "I", "Euler", "Catalan", "sin", "cos", "tan", "exp", "log", "sqrt", "sinh",
-      "cosh", "tanh", "asin", "acos", "atan", "abs", "std", "P", "z", "d", "h", "R", "K",
-      // C++ keywords that fit the identifier pattern
-      "alignas", "alignof", "and", "asm", "auto", "bool", "break", "case", "catch", "char",
-      "class", "const", "constexpr", "continue", "default", "delete", "do", "double", "else",
-      "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if",
-      "inline", "int", "long", "mutable", "namespace", "new", "noexcept", "not", "nullptr",
-      "operator", "or", "private", "protected", "public", "register", "return", "short",
-      "signed", "sizeof", "static", "struct", "switch", "template", "this", "throw", "true",
-      "try", "typedef", "typename", "union", "unsigned", "using", "virtual", "void",
-      "volatile", "while", "xor"};
+      "cosh", "tanh", "asin", "acos", "atan", "abs"};
   static const std::regex temp_name("t_[0-9]+");
   return reserved.count(s) > 0 || std::regex_match(s, temp_name) || s.back() == '_';
 }
@@ -172,7 +167,12 @@ class reader {
     static const std::regex ident("[A-Za-z][A-Za-z0-9_]*");
     if (!std::regex_match(s, ident))
       fail(key, "'" + s + "' is not a valid name (letters, digits and _, starting with a letter)");
-    if (is_reserved(s)) fail(key, "'" + s + "' is a reserved name");
+    if (is_reserved(s))
+      fail(key, "'" + s + "' is a reserved name (" +
+                    (s.back() == '_' ? std::string("names ending in '_' are the generator's")
+                     : s.rfind("t_", 0) == 0 ? std::string("t_<digits> are the generator's temporaries")
+                                             : std::string("it has a meaning in expressions")) +
+                    ")");
   }
 
   model read(const toml::value& root) const {

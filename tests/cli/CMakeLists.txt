@@ -15,3 +15,8 @@ gtest_discover_tests(test_run_inputs PROPERTIES TIMEOUT 600)
 add_executable(test_compare_plot test_compare_plot.cpp)
 tfem_add_end_to_end_test(test_compare_plot)
 gtest_discover_tests(test_compare_plot PROPERTIES TIMEOUT 600)
+
+# Model names that clash with C++ or with the generated code's identifiers.
+add_executable(test_names test_names.cpp)
+tfem_add_end_to_end_test(test_names)
+gtest_discover_tests(test_names PROPERTIES TIMEOUT 600)
