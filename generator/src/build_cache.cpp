@@ -197,6 +197,39 @@ fs::path precompiled_runtime(const std::string& cxx, const std::vector<std::stri
   return header;
 }
 
+// What is compiled for a header: the header without its comments, in the namespace
+// tfem_generated::cached, with its quadrature name left to the command line
+// (--quadrature-name). Schemes that differ only in name (gauss:1 and midpoint, and
+// `exact` on a quadratic H) are then one text, so one cache entry and one compile.
+// Every generated line that is not a comment is kept as it is (trailing comments are cut
+// where no string literal is open).
+std::string canonical_header(const std::string& text, const std::string& ns, std::string& quadrature_name) {
+  std::istringstream in(text);
+  std::string out, line;
+  const std::string ns_line = "namespace " + ns + " {", q_key = "quadrature_name = \"";
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t");
+    if (first != std::string::npos && line.compare(first, 2, "//") == 0) continue;
+    bool quoted = false;
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+      if (line[i] == '"' && (i == 0 || line[i - 1] != '\\')) quoted = !quoted;
+      if (!quoted && line[i] == '/' && line[i + 1] == '/') {
+        line.erase(i);
+        while (!line.empty() && line.back() == ' ') line.pop_back();
+        break;
+      }
+    }
+    if (line == ns_line) line = "namespace tfem_generated::cached {";
+    if (const auto q = line.find(q_key); q != std::string::npos) {
+      const auto end = line.find('"', q + q_key.size());
+      quadrature_name = line.substr(q + q_key.size(), end - q - q_key.size());
+      line = line.substr(0, q + q_key.size()) + "(given at run time)" + line.substr(end);
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
 // TFEM_PORTABLE set to anything but "" or "0".
 bool portable_requested() {
   const char* e = std::getenv("TFEM_PORTABLE");
@@ -232,8 +265,11 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   std::vector<std::string> common = {"-std=c++17"};
   common.insert(common.end(), optimisation.begin(), optimisation.end());
   common.insert(common.end(), {"-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR});
+  std::string quadrature_name;
+  const std::string compiled_text =
+      header_text_or_null ? canonical_header(*header_text_or_null, ns, quadrature_name) : std::string();
   std::vector<std::string> flags = common;
-  flags.insert(flags.end(), {"-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=" + ns + "::scheme"});
+  flags.insert(flags.end(), {"-DTFEM_SCHEME_HEADER=\"scheme.hpp\"", "-DTFEM_SCHEME=tfem_generated::cached::scheme"});
   // The per-scheme translation unit is the header and the stepper loop only
   // (runner/scheme_main.cpp); the command line, CSV and JSON come from the runner library
   // built with tfem. The link flags are those tfem was built with (a sanitized build's
@@ -266,22 +302,26 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
     r.executable = precompiled_runtime(cxx, common, runtime_content, rt, verbose).string();
     return r;
   }
-  const std::string& header_text = *header_text_or_null;
   // The library's bytes stand for the runner code it was built from.
   const std::string content =
-      header_text + runtime_content + "\nrunner library\n" + slurp(library) + "\n" + cmdline;
+      compiled_text + runtime_content + "\nrunner library\n" + slurp(library) + "\n" + cmdline;
   char key[17];
   std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a(content)));
 
-  const fs::path dir = fs::path(cache_dir()) / (ns.substr(ns.rfind(':') + 1) + "-" + key);
+  // Named after the model (the part of the namespace before _k<K>_) for whoever browses
+  // the cache; the key alone decides.
+  std::string model_part = ns.substr(ns.rfind(':') + 1);
+  if (const auto k = model_part.rfind("_k"); k != std::string::npos) model_part.erase(k);
+  const fs::path dir = fs::path(cache_dir()) / (model_part + "-" + key);
   compiled_runner r;
   r.executable = (dir / "runner").string();
+  r.quadrature_name = quadrature_name;
   if (fs::exists(r.executable)) {
     r.cached = true;
     return r;
   }
   fs::create_directories(dir);
-  spit(dir / "scheme.hpp", header_text);
+  spit(dir / "scheme.hpp", compiled_text);
   if (verbose) {
     std::string shown;
     for (const auto& f : optimisation) shown += (shown.empty() ? "" : " ") + f;

@@ -12,6 +12,7 @@ namespace tfem {
 struct compiled_runner {
   std::string executable;
   bool cached = false;  // true if no compilation was needed
+  std::string quadrature_name;  // the header's, for the runner's --quadrature-name
 };
 
 // Directory with runtime/tfem/*.hpp and runtime/runner/scheme_main.cpp: $TFEM_RUNTIME_DIR,

@@ -103,7 +103,8 @@ run_result run_scheme(const model& m, const std::string& model_path, const compa
   run_result out;
   out.dir = dir;
   std::vector<std::string> argv = {r.executable, "--h", format(h, "%.17g"), "--T", format(T, "%.17g"),
-                                   "--out", dir, "--quiet", "--iteration", request.iteration};
+                                   "--out", dir, "--quiet", "--iteration", request.iteration,
+                                   "--quadrature-name", r.quadrature_name};
   for (const auto& a : request.sets) argv.insert(argv.end(), {"--set", a});
   out.status = run_capture(argv, out.output);
   std::ifstream in(fs::path(dir) / "summary.json");

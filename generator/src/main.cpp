@@ -452,6 +452,7 @@ int main(int argc, char** argv) {
     if (run->count("--out") == 0) out_dir = "tfem-out/" + std::filesystem::path(model_path).stem().string();
     const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
     std::vector<std::string> args = {r.executable, "--h", std::to_string(0), "--T", "0", "--out", out_dir};
+    args.insert(args.end(), {"--quadrature-name", r.quadrature_name});
     char buf[40];
     std::snprintf(buf, sizeof buf, "%.17g", h);
     args[2] = buf;

@@ -364,9 +364,8 @@ class no_output final : public node_sink {
 // status, steps, H0, max |dH| (absolute and relative), each invariant's drift, the final
 // H, Newton iterations per step and ns per step. A value whose run fails keeps its row
 // (status says why, the numbers are where it stopped) and makes the exit status 2.
-int run_scan(const scheme_runner& scheme, const run_request& base, const scan_spec& scan, const std::string& out,
-             bool quiet) {
-  const scheme_description& d = scheme.describe();
+int run_scan(const scheme_runner& scheme, const scheme_description& d, const run_request& base, const scan_spec& scan,
+             const std::string& out, bool quiet) {
   namespace fs = std::filesystem;
   fs::create_directories(out);
   const std::string path = (fs::path(out) / "scan.csv").string();
@@ -418,7 +417,7 @@ int run_scan(const scheme_runner& scheme, const run_request& base, const scan_sp
 }  // namespace
 
 int main(int argc, char** argv, const scheme_runner& scheme) {
-  const scheme_description& d = scheme.describe();
+  scheme_description d = scheme.describe();
   double h = NAN, T = NAN, t0 = 0.0;
   std::string out = ".";
   newton_options options;
@@ -466,6 +465,9 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   app.add_flag("--no-refinement", no_refinement,
                "(26) and (47) only: skip the long-double refinement of each step (faster; energy then "
                "random-walks at the residual's rounding)");
+  // tfem compiles schemes that differ only in their quadrature's name (gauss:1, midpoint)
+  // once, and says here which one this run is.
+  app.add_option("--quadrature-name", d.quadrature_name, "the name of the quadrature, for the output")->group("");
   bool from_file = false, from_random = false;
   try {
     app.parse(argc, argv);
@@ -573,7 +575,7 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
 
   if (!scan_text.empty()) {
     try {
-      return run_scan(scheme, request, parse_scan(scan_text, d), out, quiet);
+      return run_scan(scheme, d, request, parse_scan(scan_text, d), out, quiet);
     } catch (const std::exception& e) {
       return error(e.what());
     }

@@ -81,7 +81,7 @@ TEST(Cli, PortableAndNativeRunnersAreCachedSeparatelyAndNamedOnStderr) {
   std::vector<std::string> entries;
   for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path().filename().string());
   ASSERT_EQ(entries.size(), 2u) << "one cache entry per flag set";
-  for (const auto& e : entries) EXPECT_EQ(e.rfind("pendulum_k1_midpoint-", 0), 0u) << e;
+  for (const auto& e : entries) EXPECT_EQ(e.rfind("pendulum-", 0), 0u) << e;  // named after the model
   // And each is found again: neither compiles a second time.
   for (const auto& cmd : {native_cmd, portable_cmd}) {
     const auto again = tfem_test::run_command(cmd, src, cache);

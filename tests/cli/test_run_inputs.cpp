@@ -196,6 +196,28 @@ TEST(RunInputs, DefaultOutputFolderIsPerModel) {
   EXPECT_TRUE(fs::exists(cwd + "/tfem-out/pendulum/trajectory.csv"));
 }
 
+// gauss:1 and midpoint generate the same code under two names: one compile, and each run
+// reports the quadrature it was asked for.
+TEST(RunInputs, IdenticalGeneratedCodeCompilesOnce) {
+  const std::string cache = work + "/cache_identical", out = work + "/inputs_identical";
+  fs::remove_all(cache);
+  const std::string run = " run models/pendulum.toml --k 1 --h 0.1 --T 1 --out " + out + " --quadrature ";
+  const auto gauss = tfem_test::run_command(tfem + run + "gauss:1", src, cache);
+  ASSERT_EQ(gauss.code, 0) << gauss.out;
+  EXPECT_NE(gauss.out.find("compiling"), std::string::npos) << gauss.out;
+  EXPECT_EQ(summary(out)["quadrature"], "gauss:1");
+  const std::string gauss_csv = tfem_test::read_file(out + "/trajectory.csv");
+  const auto midpoint = tfem_test::run_command(tfem + run + "midpoint", src, cache);
+  ASSERT_EQ(midpoint.code, 0) << midpoint.out;
+  EXPECT_EQ(midpoint.out.find("compiling"), std::string::npos) << midpoint.out;
+  EXPECT_NE(midpoint.out.find("pendulum  cG(1)  midpoint"), std::string::npos) << midpoint.out;
+  EXPECT_EQ(summary(out)["quadrature"], "midpoint");
+  EXPECT_EQ(tfem_test::read_file(out + "/trajectory.csv"), gauss_csv);
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(cache)) entries += e.is_directory();
+  EXPECT_EQ(entries, 1u);
+}
+
 TEST(RunInputs, VersionIsPrinted) {
   const auto r = sh(tfem + " --version");
   ASSERT_EQ(r.code, 0) << r.out;
