@@ -1,6 +1,12 @@
 // One-element stepper for a generated cG(k) scheme (docs/generated-interface.md), shaped
 // like a Boost.Odeint stepper: do_step(z, t, h) advances z over [t, t + h] in place.
 #pragma once
+// The compensated (Kahan) summation of the state update and the round-off guards of (26)
+// and (47) rely on IEEE arithmetic, which -ffast-math gives up (it may reassociate
+// (s + y) - s to y and drop the compensation).
+#ifdef __FAST_MATH__
+#error "tfem's runtime needs IEEE arithmetic: do not compile it with -ffast-math (or -Ofast)"
+#endif
 #include <Eigen/Dense>
 #include <cmath>
 #include <algorithm>

@@ -25,3 +25,10 @@ add_test(NAME runner_mock.runs
          COMMAND tfem_runner_mock --h 0.1 --T 8 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/runner_mock_out)
 add_test(NAME runner_mock.rejects_bad_step COMMAND tfem_runner_mock --h -1 --T 8 --quiet)
 set_tests_properties(runner_mock.rejects_bad_step PROPERTIES WILL_FAIL TRUE)
+
+# The runtime refuses -ffast-math at compile time (cg_stepper.hpp): the compile must fail
+# with that message, not for any other reason.
+add_test(NAME runtime.refuses_fast_math
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -ffast-math -fsyntax-only -I${PROJECT_SOURCE_DIR}/runtime
+                 -I${EIGEN3_INCLUDE_DIR} -x c++ ${PROJECT_SOURCE_DIR}/runtime/tfem/cg_stepper.hpp)
+set_tests_properties(runtime.refuses_fast_math PROPERTIES PASS_REGULAR_EXPRESSION "needs IEEE arithmetic")
