@@ -1,6 +1,7 @@
 #include "derive.hpp"
 
 #include <Eigen/Dense>
+#include <cctype>
 #include <cstdio>
 
 #include <algorithm>
@@ -63,6 +64,27 @@ bool has_empty_parentheses(const std::string& text) {
   return false;
 }
 
+// The first place where an expression cannot be read, found before GiNaC (whose parser
+// reports every error at line 0, column 0): a character the syntax has no use for, a ')'
+// with no '(' before it, or a '(' never closed. Empty if there is none of these.
+std::string syntax_problem(const std::string& text) {
+  static const std::string allowed = "+-*/^().,_ \t\r\n";
+  std::vector<std::size_t> open;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const std::string column = "column " + std::to_string(i + 1);
+    if (!std::isalnum(static_cast<unsigned char>(c)) && allowed.find(c) == std::string::npos)
+      return std::string("'") + c + "' at " + column + " is not part of the expression syntax (+ - * / ^, parentheses, numbers, names)";
+    if (c == '(') open.push_back(i);
+    if (c == ')') {
+      if (open.empty()) return "')' at " + column + " closes no '('";
+      open.pop_back();
+    }
+  }
+  if (!open.empty()) return "'(' at column " + std::to_string(open.back() + 1) + " is never closed";
+  return {};
+}
+
 class expression_reader {
  public:
   expression_reader(const model& m, GiNaC::symtab table) : m_(m), table_(std::move(table)) {}
@@ -75,6 +97,8 @@ class expression_reader {
       if (allowed.count(kv.first) || kv.first == "pi") t.insert(kv);
     // GiNaC 1.8 builds cos() with no argument and then crashes evaluating it (found by
     // fuzz/fuzz_model.cpp; bad_input/fuzz_empty_function_call). No expression has "()".
+    if (const std::string problem = syntax_problem(text); !problem.empty())
+      throw input_error(m_.file, key, "cannot parse expression '" + text + "': " + problem);
     if (has_empty_parentheses(text))
       throw input_error(m_.file, key, "empty parentheses '()': every function takes one argument");
     if (expression_nesting(text) > max_expression_nesting)

@@ -265,7 +265,8 @@ int main(int argc, char** argv) {
   auto* cmp = app.add_subcommand("compare", "run several schemes on one scene: a table and a plot of |H - H0|");
   cmp->add_option("model", compare_model, "model file (default: the double pendulum of paper section 5.2)");
   cmp->add_option("--schemes", compare_schemes_text,
-                  "comma-separated QUADRATURE or k=K:QUADRATURE (default: midpoint,gauss:3,discrete-gradient)");
+                  "comma-separated QUADRATURE or k=K:QUADRATURE, QUADRATURE one of " + quadrature_help +
+                      " (default: midpoint,gauss:3,discrete-gradient)");
   cmp->add_option("--h", compare_h, "time step (default: the model's [scene] h)");
   cmp->add_option("--T", compare_T, "end time (default: the model's [scene] T)");
   cmp->add_option("--reference", compare_reference,
