@@ -82,6 +82,25 @@ std::string syntax_problem(const std::string& text) {
     }
   }
   if (!open.empty()) return "'(' at column " + std::to_string(open.back() + 1) + " is never closed";
+  // A binary operator needs an operand on each side: not at the start, not after another
+  // operator or '(', not at the end or before ')'. (+ and - may also be signs.)
+  auto binary = [](char c) { return c == '*' || c == '/' || c == '^'; };
+  auto any_operator = [](char c) { return c == '+' || c == '-' || c == '*' || c == '/' || c == '^'; };
+  char previous = '(';  // the start behaves like an opening parenthesis
+  std::size_t previous_at = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') continue;
+    const std::string column = "column " + std::to_string(i + 1);
+    if (binary(c) && (any_operator(previous) || previous == '(') && !(c == '*' && previous == '*'))
+      return std::string("'") + c + "' at " + column + " has no operand before it";
+    if (c == ')' && any_operator(previous))
+      return std::string("'") + previous + "' at column " + std::to_string(previous_at + 1) + " has no operand after it";
+    previous = c;
+    previous_at = i;
+  }
+  if (any_operator(previous))
+    return std::string("'") + previous + "' at column " + std::to_string(previous_at + 1) + " has no operand after it";
   return {};
 }
 
