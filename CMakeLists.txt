@@ -8,9 +8,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(TFEM_BUILD_TESTS "Build the test suite" ON)
-option(TFEM_BUILD_EXAMPLES "Build the example app" ON)
-option(TFEM_BUILD_TOOLS "Build tfem study, bench and stress" ON)
+# Tests, the example and the tools are for tfem's own build; a project that adds tfem with
+# add_subdirectory() gets the generator and the runtime only (it can switch them on).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(tfem_is_top_level ON)
+else()
+  set(tfem_is_top_level OFF)
+endif()
+option(TFEM_BUILD_TESTS "Build the test suite" ${tfem_is_top_level})
+option(TFEM_BUILD_EXAMPLES "Build the example app" ${tfem_is_top_level})
+option(TFEM_BUILD_TOOLS "Build tfem study, bench and stress" ${tfem_is_top_level})
+include(GNUInstallDirs)
+# Where the example models go when installed (TFEM_MODELS_DIR in tfemConfig.cmake).
+set(TFEM_INSTALL_MODELSDIR ${CMAKE_INSTALL_DATADIR}/tfem/models)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln)
@@ -27,9 +37,24 @@ if(TFEM_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-# tfem_add_stepper() for this build and for users (cmake/TfemStepper.cmake).
-set(TFEM_EXECUTABLE $<TARGET_FILE:tfem>)
+# tfem_add_stepper() for this build and for a project that adds tfem with add_subdirectory()
+# (cmake/TfemStepper.cmake; the function is global, and so are the targets it uses).
 include(cmake/TfemStepper.cmake)
+# The example models, for the example app wherever it is built from.
+set(TFEM_MODELS_DIR ${PROJECT_SOURCE_DIR}/models CACHE INTERNAL "tfem's example models")
+
+# Install: the tfem executable, the runtime headers, the runner `tfem run` builds on, the
+# example models and a CMake package (find_package(tfem CONFIG)).
+include(CMakePackageConfigHelpers)
+set(TFEM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/tfem)
+install(EXPORT tfemTargets NAMESPACE tfem:: DESTINATION ${TFEM_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/tfemConfig.cmake.in ${PROJECT_BINARY_DIR}/tfemConfig.cmake
+                              INSTALL_DESTINATION ${TFEM_INSTALL_CMAKEDIR}
+                              PATH_VARS TFEM_INSTALL_MODELSDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/tfemConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/tfemConfig.cmake ${PROJECT_BINARY_DIR}/tfemConfigVersion.cmake
+              cmake/TfemStepper.cmake DESTINATION ${TFEM_INSTALL_CMAKEDIR})
+install(DIRECTORY models/ DESTINATION ${TFEM_INSTALL_MODELSDIR} FILES_MATCHING PATTERN "*.toml")
 
 if(TFEM_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -4,10 +4,14 @@
 # Generates the cG(k) stepper header for a model at build time and makes it
 # available as the INTERFACE library <target>: link it and
 # `#include "<target>.hpp"`. The header is regenerated when the model file or
-# the generator changes. Needs TFEM_EXECUTABLE (set by tfem's CMakeLists, or
-# point it at an installed `tfem`). ITERATION (default auto) decides what the header
+# the generator changes. ITERATION (default auto) decides what the header
 # holds (a fixed-point header has no Hessian and no tangent, and compiles faster) and is
 # the default iteration of tfem::cg_stepper for it.
+#
+# The generator is the executable target tfem::tfem and the runtime the INTERFACE target
+# tfem::runtime: both exist after find_package(tfem CONFIG) (imported from an installed
+# tfem) and after add_subdirectory(<tfem source tree>) (built with the project). Targets
+# are global, unlike variables, so the function works from any directory of the project.
 function(tfem_add_stepper target)
   cmake_parse_arguments(ARG "" "MODEL;K;QUADRATURE;FORM;ITERATION" "" ${ARGN})
   if(NOT ARG_FORM)
@@ -22,17 +26,29 @@ function(tfem_add_stepper target)
   if(NOT ARG_MODEL OR NOT ARG_K OR NOT ARG_QUADRATURE)
     message(FATAL_ERROR "tfem_add_stepper(${target}): MODEL, K and QUADRATURE are required")
   endif()
+  if(NOT TARGET tfem::tfem OR NOT TARGET tfem::runtime)
+    message(FATAL_ERROR "tfem_add_stepper(${target}): the targets tfem::tfem and tfem::runtime are missing; "
+                        "use find_package(tfem CONFIG REQUIRED) or add_subdirectory(<tfem source tree>) first")
+  endif()
   get_filename_component(model "${ARG_MODEL}" ABSOLUTE)
+  if(NOT EXISTS "${model}")
+    message(FATAL_ERROR "tfem_add_stepper(${target}): MODEL ${model}: no such file")
+  endif()
   set(dir "${CMAKE_CURRENT_BINARY_DIR}/tfem_generated/${target}")
   set(header "${dir}/${target}.hpp")
-  set(deps "${model}")
+  # A file-level dependency on the generator's binary (imported or built here), so that a
+  # new tfem regenerates the header; a target built in this project is also built first.
+  set(deps "${model}" "$<TARGET_FILE:tfem::tfem>")
   if(TARGET tfem)
-    list(APPEND deps tfem)
+    get_target_property(imported tfem IMPORTED)
+    if(NOT imported)
+      list(APPEND deps tfem)
+    endif()
   endif()
   add_custom_command(
     OUTPUT "${header}"
     COMMAND ${CMAKE_COMMAND} -E make_directory "${dir}"
-    COMMAND ${TFEM_EXECUTABLE} gen "${model}" --k ${ARG_K} --quadrature ${ARG_QUADRATURE} --form ${ARG_FORM} --iteration ${ARG_ITERATION} -o "${header}"
+    COMMAND "$<TARGET_FILE:tfem::tfem>" gen "${model}" --k ${ARG_K} --quadrature ${ARG_QUADRATURE} --form ${ARG_FORM} --iteration ${ARG_ITERATION} -o "${header}"
     DEPENDS ${deps}
     COMMENT "tfem: generating ${target}.hpp (cG(${ARG_K}), ${ARG_QUADRATURE}, ${ARG_ITERATION}) from ${ARG_MODEL}"
     VERBATIM)
@@ -40,5 +56,5 @@ function(tfem_add_stepper target)
   add_library(${target} INTERFACE)
   add_dependencies(${target} ${target}_header)
   target_include_directories(${target} INTERFACE "${dir}")
-  target_link_libraries(${target} INTERFACE tfem_runtime)
+  target_link_libraries(${target} INTERFACE tfem::runtime)
 endfunction()

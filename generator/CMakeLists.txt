@@ -20,8 +20,10 @@ target_include_directories(tfem_generator PUBLIC src)
 # computed here with the runtime's own algorithm and emitted as tables.
 target_link_libraries(tfem_generator PUBLIC PkgConfig::GINAC PRIVATE tfem_runtime)
 target_compile_options(tfem_generator PRIVATE -Wall -Wextra)
+# The version in every banner and in `tfem --version` is the project's.
+target_compile_definitions(tfem_generator PUBLIC TFEM_GENERATOR_VERSION="${PROJECT_VERSION}")
 
-add_executable(tfem src/main.cpp src/build_cache.cpp src/compare.cpp src/plot.cpp)
+add_executable(tfem src/main.cpp src/installation.cpp src/build_cache.cpp src/compare.cpp src/plot.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -31,7 +33,14 @@ target_compile_definitions(tfem PRIVATE
   TFEM_EIGEN_INCLUDE_DIR="${EIGEN3_INCLUDE_DIR}"
   TFEM_RUNNER_LIBRARY="$<TARGET_FILE:tfem_runner>"
   TFEM_RUNNER_LINK_FLAGS="${CMAKE_EXE_LINKER_FLAGS}"
-  TFEM_BINARY_DIR_FOR_PCH="${PROJECT_BINARY_DIR}")
+  TFEM_BINARY_DIR_FOR_PCH="${PROJECT_BINARY_DIR}"
+  # An installed tfem finds its runtime, runner and models relative to its own place.
+  TFEM_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
+  TFEM_INSTALL_INCLUDEDIR="${CMAKE_INSTALL_INCLUDEDIR}"
+  TFEM_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+  TFEM_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
+add_executable(tfem::tfem ALIAS tfem)  # the name tfem_add_stepper() uses, here and installed
+install(TARGETS tfem EXPORT tfemTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `tfem run` links every runner it compiles with the runner library.
 add_dependencies(tfem tfem_runner)
 # The runtime headers every runner includes, precompiled now for the runner's flags, so that

@@ -6,9 +6,14 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG QUIET)  # header-only; without its config the system include path serves
 
 add_library(tfem_runtime INTERFACE)
-target_include_directories(tfem_runtime INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(tfem::runtime ALIAS tfem_runtime)  # the name users link, here and installed
+set_target_properties(tfem_runtime PROPERTIES EXPORT_NAME runtime)
+target_include_directories(tfem_runtime INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tfem_runtime INTERFACE Eigen3::Eigen)
 target_compile_features(tfem_runtime INTERFACE cxx_std_17)
+install(TARGETS tfem_runtime EXPORT tfemTargets)
+install(DIRECTORY tfem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 
 add_library(tfem_runner STATIC runner/runner_main.cpp)
 target_link_libraries(tfem_runner PRIVATE tfem_runtime nlohmann_json::nlohmann_json)
@@ -16,3 +21,8 @@ if(TARGET CLI11::CLI11)
   target_link_libraries(tfem_runner PRIVATE CLI11::CLI11)
 endif()
 target_compile_options(tfem_runner PRIVATE -Wall -Wextra)
+# An installed `tfem run` compiles runner/scheme_main.cpp against the installed runtime and
+# links this library (generator/src/installation.cpp finds them from the executable's place).
+install(TARGETS tfem_runner ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES runner/scheme_main.cpp runner/scheme_adapter.hpp runner/scheme_runner.hpp runner/runner_pch.hpp
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/tfem/runner)

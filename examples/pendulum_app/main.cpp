@@ -26,5 +26,11 @@ int main() {
   std::printf("double pendulum, cG(1) gauss:3, h = 0.05, T = 15: %zu steps, %zu Newton iterations, "
               "q = (%.6f, %.6f), max |H - H0| = %.3e\n",
               result.steps, result.newton_iterations, z[0], z[1], max_dH);
+  // `tfem run` (the default comparison, the same scene) measures max |H - H0| = 0.049 for
+  // this scheme; a stepper built wrongly into an app would show here first.
+  if (!(max_dH < 0.06)) {
+    std::fprintf(stderr, "error: max |H - H0| = %.3e, expected about 0.049\n", max_dH);
+    return 1;
+  }
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "build_cache.hpp"
 
+#include "installation.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,14 +15,8 @@
 #include <stdexcept>
 #include <vector>
 
-#ifndef TFEM_SOURCE_RUNTIME_DIR
-#define TFEM_SOURCE_RUNTIME_DIR "runtime"
-#endif
 #ifndef TFEM_EIGEN_INCLUDE_DIR
 #define TFEM_EIGEN_INCLUDE_DIR "/usr/include/eigen3"
-#endif
-#ifndef TFEM_RUNNER_LIBRARY
-#define TFEM_RUNNER_LIBRARY "libtfem_runner.a"
 #endif
 #ifndef TFEM_BINARY_DIR_FOR_PCH
 #define TFEM_BINARY_DIR_FOR_PCH "/nonexistent"
@@ -41,18 +37,10 @@ std::uint64_t fnv1a(const std::string& data, std::uint64_t h) {
   return h;
 }
 
-std::string runtime_dir() {
-  if (const char* e = std::getenv("TFEM_RUNTIME_DIR")) return e;
-  return TFEM_SOURCE_RUNTIME_DIR;
-}
-
-std::string runner_library() {
-  if (const char* e = std::getenv("TFEM_RUNNER_LIBRARY")) return e;
-  return TFEM_RUNNER_LIBRARY;
-}
-
 std::string pch_root() {
   if (const char* e = std::getenv("TFEM_PCH_DIR")) return e;
+  // An installed tfem keeps it in the cache: the build tree is not its business.
+  if (this_installation().installed) return cache_dir();
   // The build tree tfem came from, when it is still there and writable: one precompiled
   // header for every cache (the tests use a cache each), built with tfem itself.
   std::error_code ec;
@@ -74,7 +62,8 @@ namespace {
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + p.string() +
-                             " (set TFEM_RUNTIME_DIR to the runtime/ folder, TFEM_RUNNER_LIBRARY to libtfem_runner.a)");
+                             " (set TFEM_RUNTIME_DIR to a folder with tfem/ and runner/, like the source tree's "
+                             "runtime/, and TFEM_RUNNER_LIBRARY to libtfem_runner.a)");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -169,7 +158,7 @@ std::string host_cpu_identity(const std::string& cxx) {
 // and renamed into place atomically. Returns the header to pass with -include, or an empty
 // path if the compiler could not build it (the runner then compiles without it).
 fs::path precompiled_runtime(const std::string& cxx, const std::vector<std::string>& flags,
-                             const std::string& runtime_content, const fs::path& rt, bool verbose) {
+                             const std::string& runtime_content, const fs::path& runner_dir, bool verbose) {
   char key[17];
   std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a("pch\n" + runtime_content)));
   const fs::path dir = fs::path(pch_root()) / (std::string("runtime-pch-") + key);
@@ -178,7 +167,7 @@ fs::path precompiled_runtime(const std::string& cxx, const std::vector<std::stri
   fs::create_directories(dir);
   if (!fs::exists(header)) {
     const std::string tmp_header = header.string() + ".tmp." + std::to_string(getpid());
-    spit(tmp_header, slurp(rt / "runner" / "runner_pch.hpp"));
+    spit(tmp_header, slurp(runner_dir / "runner" / "runner_pch.hpp"));
     fs::rename(tmp_header, header);
   }
   if (verbose)
@@ -245,7 +234,9 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
 std::string precompile_runtime(bool verbose) { return build_runner_impl(nullptr, "", verbose).executable; }
 
 compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& ns, bool verbose) {
-  const fs::path rt = runtime_dir();
+  const installation& at = this_installation();
+  const fs::path& rt = at.runtime_include_dir;
+  const fs::path& runner_dir = at.runner_source_dir;
   const char* cxx_env = std::getenv("CXX");
   const std::string cxx = cxx_env && *cxx_env ? cxx_env : "c++";
   // By default -O3 -march=native: the runner is built on the machine it runs on, for that
@@ -264,7 +255,9 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
                : std::vector<std::string>{"-O3", "-march=native", "-ffp-contract=off"};
   std::vector<std::string> common = {"-std=c++17"};
   common.insert(common.end(), optimisation.begin(), optimisation.end());
-  common.insert(common.end(), {"-DNDEBUG", "-I", rt.string(), "-I", TFEM_EIGEN_INCLUDE_DIR});
+  common.insert(common.end(), {"-DNDEBUG", "-I", rt.string()});
+  if (runner_dir != rt) common.insert(common.end(), {"-I", runner_dir.string()});
+  common.insert(common.end(), {"-I", TFEM_EIGEN_INCLUDE_DIR});
   std::string quadrature_name;
   const std::string compiled_text =
       header_text_or_null ? canonical_header(*header_text_or_null, ns, quadrature_name) : std::string();
@@ -274,7 +267,7 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   // (runner/scheme_main.cpp); the command line, CSV and JSON come from the runner library
   // built with tfem. The link flags are those tfem was built with (a sanitized build's
   // library needs the sanitizer runtimes).
-  const std::string library = runner_library();
+  const std::string library = at.runner_library.string();
   std::vector<std::string> link = {library};
   {
     std::istringstream words(TFEM_RUNNER_LINK_FLAGS);
@@ -284,11 +277,15 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   // order): a header added to runtime/ cannot be left out of the key by accident.
   std::string runtime_content;
   std::vector<fs::path> sources;
-  for (const char* sub : {"tfem", "runner"})  // also tfem/forms/
-    for (const auto& entry : fs::recursive_directory_iterator(rt / sub))
+  // Named relative to their roots, so that the source tree and an installation key alike.
+  for (const auto& [root, sub] : {std::pair{rt, "tfem"}, std::pair{runner_dir, "runner"}}) {  // also tfem/forms/
+    const std::size_t first = sources.size();
+    for (const auto& entry : fs::recursive_directory_iterator(root / sub))
       if (entry.is_regular_file()) sources.push_back(entry.path());
-  std::sort(sources.begin(), sources.end());
-  for (const auto& f : sources) runtime_content += fs::relative(f, rt).string() + "\n" + slurp(f);
+    std::sort(sources.begin() + static_cast<std::ptrdiff_t>(first), sources.end());
+    for (std::size_t i = first; i < sources.size(); ++i)
+      runtime_content += fs::relative(sources[i], root).string() + "\n" + slurp(sources[i]);
+  }
   std::string common_line = cxx;
   for (const auto& f : common) common_line += " " + f;
   runtime_content += common_line;
@@ -299,7 +296,7 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   for (const auto& f : link) cmdline += " " + f;
   if (!header_text_or_null) {  // only the precompiled runtime headers (tfem precompile-runtime)
     compiled_runner r;
-    r.executable = precompiled_runtime(cxx, common, runtime_content, rt, verbose).string();
+    r.executable = precompiled_runtime(cxx, common, runtime_content, runner_dir, verbose).string();
     return r;
   }
   // The library's bytes stand for the runner code it was built from.
@@ -328,12 +325,12 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
     std::fprintf(stderr, "tfem: compiling %s with %s%s (once; cached in %s)\n", ns.c_str(), shown.c_str(),
                  portable ? " (portable: TFEM_PORTABLE is set)" : "", dir.c_str());
   }
-  const fs::path pch = precompiled_runtime(cxx, common, runtime_content, rt, verbose);
+  const fs::path pch = precompiled_runtime(cxx, common, runtime_content, runner_dir, verbose);
   const std::string tmp = (dir / ("runner.tmp." + std::to_string(getpid()))).string();
   std::vector<std::string> argv = {cxx};
   argv.insert(argv.end(), flags.begin(), flags.end());
   if (!pch.empty()) argv.insert(argv.end(), {"-include", pch.string()});
-  argv.insert(argv.end(), {"-I", dir.string(), (rt / "runner/scheme_main.cpp").string(), "-o", tmp});
+  argv.insert(argv.end(), {"-I", dir.string(), (runner_dir / "runner/scheme_main.cpp").string(), "-o", tmp});
   argv.insert(argv.end(), link.begin(), link.end());
   std::string out;
   const int rc = run_capture(argv, out);

@@ -15,14 +15,6 @@ struct compiled_runner {
   std::string quadrature_name;  // the header's, for the runner's --quadrature-name
 };
 
-// Directory with runtime/tfem/*.hpp and runtime/runner/scheme_main.cpp: $TFEM_RUNTIME_DIR,
-// else the source tree this binary was built from.
-std::string runtime_dir();
-
-// The prebuilt runner library (libtfem_runner.a) each runner links: $TFEM_RUNNER_LIBRARY,
-// else the one built with this binary.
-std::string runner_library();
-
 // Cache root: $TFEM_CACHE_DIR, else $XDG_CACHE_HOME/tfem, else ~/.cache/tfem.
 std::string cache_dir();
 
@@ -35,7 +27,7 @@ compiled_runner build_runner(const std::string& header_text, const std::string& 
 std::string precompile_runtime(bool verbose);
 
 // Where precompiled runtime headers live: $TFEM_PCH_DIR, else runtime-pch/ in the build
-// tree tfem was built in (if writable), else the cache.
+// tree tfem was built in (if writable and tfem is not installed), else the cache.
 std::string pch_root();
 
 compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& namespace_name,

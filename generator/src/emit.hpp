@@ -12,7 +12,10 @@
 
 namespace tfem {
 
-constexpr const char* generator_version = "0.1.0";
+#ifndef TFEM_GENERATOR_VERSION
+#error "TFEM_GENERATOR_VERSION (the project version) is defined by generator/CMakeLists.txt"
+#endif
+constexpr const char* generator_version = TFEM_GENERATOR_VERSION;
 
 // Which iteration the header serves: only what it uses is emitted.
 //  - fixed_point: fixed_point_map and the residual, with gradients / forces only (no

@@ -18,12 +18,10 @@
 
 #include "build_cache.hpp"
 #include "compare.hpp"
+#include "installation.hpp"
 #include "plot.hpp"
 #include "pipeline.hpp"
 
-#ifndef TFEM_SOURCE_DIR
-#define TFEM_SOURCE_DIR "."
-#endif
 #ifndef TFEM_BINARY_DIR
 #define TFEM_BINARY_DIR "."
 #endif
@@ -331,6 +329,9 @@ int main(int argc, char** argv) {
 
   for (const auto& [name, sub] : tools) {
     if (!*sub) continue;
+    if (this_installation().installed)
+      return fail("tfem " + name + " runs from a build tree of tfem (it builds its program there), not from an "
+                  "installed tfem");
     const std::string exe = std::string(TFEM_BINARY_DIR) + "/" + name + "/tfem_" + name;
     // The tools are not in the default build: build (or bring up to date) this one first,
     // so that a measurement never runs a stale program.
@@ -361,7 +362,7 @@ int main(int argc, char** argv) {
     const bool default_scene = (*run || app.get_subcommands().empty()) && model_path.empty();
     if (*cmp || default_scene) {
       const std::string path =
-          !compare_model.empty() ? compare_model : std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml";
+          !compare_model.empty() ? compare_model : (this_installation().models_dir / "double_pendulum.toml").string();
       const model cm = read_model_file(path);
       compare_request req;
       req.schemes = parse_scheme_list(compare_schemes_text);

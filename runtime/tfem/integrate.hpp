@@ -121,6 +121,12 @@ integrate_result integrate_n_steps(Stepper& stepper, typename Stepper::state_typ
 // Steps of size h from t0 to exactly t1. If (t1 - t0) / h is an integer to within 1e-9
 // (relative), that many steps; otherwise the whole steps that fit, then a shorter one.
 // Either way the last step is t1 - t_{n-1}, so the last element ends exactly on t1.
+// Unlike Boost.Odeint's integrate_const (also through tfem/odeint.hpp), which never shortens
+// a step: it stops at the last t0 + n dt from which another dt would pass t1 by more than an
+// absolute 2.2e-16, so it can end before t1, and a whole step early when (t1 - t0) / h is an
+// integer only up to rounding (t1 = 3, h = 0.1: odeint 29 steps to 2.9000000000000004, here
+// 30 to 3). Odeint's integrate_adaptive with a plain stepper does what this one does for a
+// non-integer ratio (same nodes t0 + i h, last step t1 - t_{n-1}). docs/architecture.md.
 template <class Stepper, class Observer>
 integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type& z, double t0, double t1,
                                  double h, Observer&& observer, integrate_options options = {}) {

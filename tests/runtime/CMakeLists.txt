@@ -14,6 +14,17 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(test_runtime)
 
+# The Boost.Odeint adaptor (tfem/odeint.hpp, the one runtime header that includes Boost),
+# driven by odeint's loops on a committed generated header, against the exact pendulum
+# (tests/numerics/pendulum_exact.hpp, Boost.Math). Boost is header-only here; the numerics
+# tests need it already (Boost.Math), hence REQUIRED.
+find_package(Boost 1.70 REQUIRED)
+add_executable(test_odeint test_odeint.cpp)
+target_include_directories(test_odeint PRIVATE ${PROJECT_SOURCE_DIR}/generated ${PROJECT_SOURCE_DIR}/tests/numerics)
+target_link_libraries(test_odeint PRIVATE tfem_runtime Boost::headers GTest::gtest_main)
+target_compile_options(test_odeint PRIVATE -Wall -Wextra)
+gtest_discover_tests(test_odeint)
+
 # The runner built for the same scheme, as `tfem run` would: a smoke test of the runner
 # library with a scheme translation unit.
 add_executable(tfem_runner_mock ${PROJECT_SOURCE_DIR}/runtime/runner/scheme_main.cpp)
