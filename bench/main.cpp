@@ -1,4 +1,4 @@
-// tfem_bench: the work-precision study of issue 4 (`tfem bench [--quick] [--out DIR]`).
+// tfem_bench: the work-precision study (`tfem bench [--quick] [--out DIR]`).
 // For each test case: a quad-precision reference, then every method at every setting
 // (tfem's generated schemes, Boost.Odeint, CVODE), timed and compared; then the
 // hand-written baselines; then CSV, plots and summary.md in DIR.

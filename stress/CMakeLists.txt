@@ -1,4 +1,4 @@
-# `tfem stress`: stiff, extreme and round-off cases (issue 5, items 1-3). Every scheme
+# `tfem stress`: stiff, extreme and round-off cases. Every scheme
 # the cases compare is generated here at build time; parameters that differ between
 # runs (omega of the FPU chain, e of the Kepler orbit) are set at run time through
 # the generated `parameters` struct, so one model file serves all of them.

@@ -1,4 +1,4 @@
-// tfem_stress [--quick] [--out DIR]: the stress cases of issue 5, items 1-3 (stiff FPU
+// tfem_stress [--quick] [--out DIR]: the stress cases (stiff FPU
 // chain, extreme Kepler / pendulum / solar system, Brouwer's law); `tfem stress ARGS`
 // runs this program. Writes DIR/stress.md (one line per case), DIR/*.csv, DIR/brouwer.png.
 #include <cstdio>

@@ -1,4 +1,4 @@
-// The cases of `tfem stress` (issue 5, items 1-3) and what they hand back to main:
+// The cases of `tfem stress` and what they hand back to main:
 // lines of stress.md. Each case writes its own CSV (and plot) into the output directory.
 #pragma once
 #include <string>

@@ -1,4 +1,4 @@
-// Bad input end to end (issue 5, item 5) and determinism of `tfem run` (item 6).
+// Bad input end to end (every file in this folder names its error) and determinism of `tfem run`.
 //
 // Every tests/bad_input/*.toml is one malformed model; its leading comment lines say
 // what must happen:
@@ -193,7 +193,7 @@ TEST(BadInputFiles, FileWithoutReadPermission) {
   expect_one_line_error(r, path + ": cannot open the file for reading", "gen " + path);
 }
 
-// ---- determinism (issue 5, item 6) --------------------------------------------------
+// ---- determinism ---------------------------------------------------------------------
 
 TEST(BadInputDeterminism, TwoRunsOfTheSameSceneGiveByteIdenticalTrajectories) {
   const std::string scene = "run models/pendulum.toml --k 2 --quadrature gauss:2 --h 0.05 --T 8 --quiet --out ";

@@ -6,15 +6,22 @@ tfem_add_stepper(pendulum_k1_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/pendulum
 tfem_add_stepper(fpu_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/fpu.toml K 2 QUADRATURE gauss:2 FORM full)
 # The outer solar system, for the iterations' agreement on an N-body problem.
 tfem_add_stepper(solar_system_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K 2 QUADRATURE gauss:2)
+# The quadruple pendulum: a natural model with n = 4 > 3 and M(q), i.e. the Eigen (LLT) kernels
+# of the natural form, for every form they feed (test_quadruple_pendulum.cpp).
+tfem_add_stepper(quadruple_pendulum_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 1 QUADRATURE discrete-gradient)
+tfem_add_stepper(quadruple_pendulum_k1_gauss_1 MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 1 QUADRATURE gauss:1)
+tfem_add_stepper(quadruple_pendulum_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 2 QUADRATURE gauss:2)
+tfem_add_stepper(quadruple_pendulum_k3_gauss_3 MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 3 QUADRATURE gauss:3)
 
 add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp test_conservation.cpp
-                             test_refinement.cpp test_iterations.cpp)
+                             test_refinement.cpp test_iterations.cpp test_quadruple_pendulum.cpp)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 option(TFEM_ITERATION_TEST_FEW_SCHEMES "Test the iterations on one scheme of each form only (faster to compile)" OFF)
 if(TFEM_ITERATION_TEST_FEW_SCHEMES)
   set_property(SOURCE test_iterations.cpp APPEND PROPERTY COMPILE_DEFINITIONS TFEM_ITERATION_TEST_FEW_SCHEMES)
 endif()
 target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 fpu_k2_gauss_2_full solar_system_k2_gauss_2
-                      GTest::gtest_main)
+                      quadruple_pendulum_k1_discrete_gradient quadruple_pendulum_k1_gauss_1
+                      quadruple_pendulum_k2_gauss_2 quadruple_pendulum_k3_gauss_3 GTest::gtest_main)
 target_compile_options(test_numerics PRIVATE -Wall -Wextra)
 gtest_discover_tests(test_numerics)

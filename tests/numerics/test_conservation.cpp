@@ -3,7 +3,7 @@
 //  - momenta of cyclic coordinates (22) for every standard quadrature;
 //  - angular momentum of Kepler (a quadratic invariant) kept by Gauss rules;
 // and the eliminated form (Tables II-IV) giving the trajectory of the full form.
-// Bound used for energy: |H_n - H_0| <= 1e-13 max(1, |H_0|) (issue 3). Where a coordinate
+// Bound used for energy: |H_n - H_0| <= 1e-13 max(1, |H_0|). Where a coordinate
 // grows large (a pendulum that spins), merely rounding the state to doubles moves H by up
 // to eps |z| |grad H|; that floor is added and said so, and the energy of the state the
 // stepper tracks (z minus its summation compensation, in long double) is checked as well.
