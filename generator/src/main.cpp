@@ -250,6 +250,12 @@ int main(int argc, char** argv) {
   bool no_refinement = false;
   run->add_flag("--no-refinement", no_refinement,
                 "exact (26) and discrete-gradient (47): skip the long-double refinement of each step");
+  std::string tol_text, h_min_text, h_max_text;
+  run->add_option("--tol", tol_text,
+                  "RTOL[:ATOL]: step size control (--h is the first step; ATOL default RTOL); "
+                  "energy-exact schemes keep H to round-off with it");
+  run->add_option("--h-min", h_min_text, "with --tol: the smallest step allowed (default 1e-12 of the interval)");
+  run->add_option("--h-max", h_max_text, "with --tol: the largest step allowed (default none)");
   int halvings = 0;
   run->add_option("--retry-halvings", halvings,
                   "retry a failed element as two halves, up to N times nested (default 0: off; counted in summary.json)");
@@ -469,6 +475,9 @@ int main(int argc, char** argv) {
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
     args.insert(args.end(), {"--iteration", iteration_text});
     if (halvings != 0) args.insert(args.end(), {"--retry-halvings", std::to_string(halvings)});
+    if (run->count("--tol")) args.insert(args.end(), {"--tol", tol_text});
+    if (run->count("--h-min")) args.insert(args.end(), {"--h-min", h_min_text});
+    if (run->count("--h-max")) args.insert(args.end(), {"--h-max", h_max_text});
     if (no_refinement) args.push_back("--no-refinement");
     for (const auto& a : sets) args.insert(args.end(), {"--set", a});
     for (const auto& a : initials) args.insert(args.end(), {"--initial", a});

@@ -447,6 +447,12 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   app.add_option("--retry-halvings", retry.max_halvings,
                  "retry a failed element as two halves, up to N times nested (default 0: a failure is an error)")
       ->capture_default_str();
+  std::string tol_text;
+  double h_min_limit = NAN, h_max_limit = NAN;
+  auto* tol_option = app.add_option("--tol", tol_text,
+                                    "RTOL[:ATOL]: step size control from the first step --h (ATOL default RTOL)");
+  auto* h_min_option = app.add_option("--h-min", h_min_limit, "with --tol: the smallest step allowed");
+  auto* h_max_option = app.add_option("--h-max", h_max_limit, "with --tol: the largest step allowed");
   app.add_option("--set", sets, "NAME=VALUE: a parameter of the model (repeatable; default: the model file's)");
   app.add_option("--initial", initials,
                  "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
@@ -512,6 +518,33 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
                  ": not available in this stepper (its header was generated without what it needs; "
                  "regenerate with --iteration " + iteration_name + " or auto)");
   if (retry.max_halvings < 0 || retry.max_halvings > 30) return error("--retry-halvings must be between 0 and 30");
+  const bool adaptive = tol_option->count() > 0;
+  step_tolerances tolerances;
+  step_size_control control;
+  if (adaptive) {
+    const auto colon = tol_text.find(':');
+    const std::string rtol_text = tol_text.substr(0, colon);
+    const std::string atol_text = colon == std::string::npos ? rtol_text : tol_text.substr(colon + 1);
+    if (!parse_double(rtol_text, tolerances.rtol) || !parse_double(atol_text, tolerances.atol) ||
+        !(std::isfinite(tolerances.rtol) && std::isfinite(tolerances.atol)) || tolerances.rtol < 0 ||
+        tolerances.atol < 0 || (tolerances.rtol == 0 && tolerances.atol == 0))
+      return error("--tol: expected RTOL or RTOL:ATOL, numbers >= 0 and not both 0, got '" + tol_text + "'");
+    if (variable) return error(std::string("--tol is not allowed with ") + (from_file ? "--steps" : "--random-steps"));
+    if (retry.max_halvings != 0)
+      return error("--retry-halvings is not allowed with --tol: the step size control retries failed steps itself");
+  } else if (h_min_option->count() + h_max_option->count() > 0) {
+    return error(std::string(h_min_option->count() ? "--h-min" : "--h-max") + " needs --tol (step size control)");
+  }
+  if (h_min_option->count()) {
+    if (!(std::isfinite(h_min_limit) && h_min_limit > 0))
+      return error("--h-min must be a positive finite number, got " + text_g(h_min_limit));
+    control.h_min = h_min_limit;
+  }
+  if (h_max_option->count()) {
+    if (!(h_max_limit > 0)) return error("--h-max must be a positive number, got " + text_g(h_max_limit));
+    control.h_max = h_max_limit;
+  }
+  if (control.h_min > control.h_max) return error("--h-min must not exceed --h-max");
 
   run_request request;
   try {
@@ -532,9 +565,11 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   std::vector<double> nodes;
   double h_min = h, h_max = h;
   std::string last_step_rule;  // uniform steps whose count is not (T - t0) / h: how the last one ends
-  const char* steps_source = from_file ? "file" : from_random ? "random" : "uniform";
+  const char* steps_source = from_file ? "file" : from_random ? "random" : adaptive ? "adaptive" : "uniform";
   try {
-    if (variable) {
+    if (adaptive) {
+      // Known after the run: the extremes of the accepted steps.
+    } else if (variable) {
       nodes = from_file ? nodes_from_file(steps_file, t0) : random_nodes(parse_random_steps(random_steps), t0, T);
       if (from_file) T = nodes.back();
       const std::size_t n = nodes.size() - 1;
@@ -570,6 +605,9 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.nodes = variable ? &nodes : nullptr;
   request.options = options;
   request.retry = retry;
+  request.adaptive = adaptive;
+  request.tolerances = tolerances;
+  request.control = control;
   request.extended_refinement = !no_refinement;
   request.dt_out = dt_out;
 
@@ -598,6 +636,10 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
       rows = csv.rows();
     }
     const integrate_result& result = outcome.result;
+    if (adaptive) {
+      h_min = result.h_min_used;
+      h_max = result.h_max_used;
+    }
     const double dH = outcome.max_abs_dH, H0 = std::fabs(outcome.H0);
     const bool relative = H0 >= tiny_energy;
     std::vector<std::string> warnings;
@@ -631,8 +673,18 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     summary["h_min"] = h_min;
     summary["h_max"] = h_max;
     summary["steps_source"] = steps_source;
-    summary["last_step"] = last_step_rule.empty() ? "every step is h" : last_step_rule;
+    summary["last_step"] = adaptive ? "step size control; a step that would pass T is shortened to end on T"
+                           : last_step_rule.empty() ? "every step is h"
+                                                    : last_step_rule;
     summary["step_halvings"] = result.halvings;
+    summary["step_control"] = adaptive ? "adaptive" : "fixed";
+    if (adaptive) {
+      summary["rtol"] = tolerances.rtol;
+      summary["atol"] = tolerances.atol;
+      summary["h_first"] = h;
+      summary["steps_accepted"] = result.steps;
+      summary["steps_rejected"] = result.rejected;
+    }
     nlohmann::json parameters = nlohmann::json::object(), initial = nlohmann::json::object();
     for (std::size_t i = 0; i < d.parameter_names.size(); ++i) parameters[d.parameter_names[i]] = request.parameters[i];
     for (std::size_t i = 0; i < d.state_names.size(); ++i) initial[d.state_names[i]] = outcome.initial_state[i];
@@ -652,7 +704,10 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     for (const auto& w : warnings) std::fprintf(stderr, "tfem: warning: %s\n", w.c_str());
     if (!quiet) {
       std::printf("%s  cG(%d)  %s  (%s form)\n", d.model_name.c_str(), d.k, d.quadrature_name.c_str(), d.form.c_str());
-      if (variable)
+      if (adaptive)
+        std::printf("  steps              %zu accepted, %zu rejected  (tol %g:%g: h = %g .. %g, t = %g .. %g)\n",
+                    result.steps, result.rejected, tolerances.rtol, tolerances.atol, h_min, h_max, t0, T);
+      else if (variable)
         std::printf("  steps              %zu  (%s: h = %g .. %g, mean %g, t = %g .. %g)\n", result.steps,
                     from_file ? steps_file.c_str() : "random", h_min, h_max, h, t0, T);
       else

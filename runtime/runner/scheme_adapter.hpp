@@ -11,6 +11,7 @@
 
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
+#include <tfem/integrate_adaptive.hpp>
 #include <tfem/observers.hpp>
 
 #include "scheme_runner.hpp"
@@ -95,13 +96,8 @@ class scheme_adapter final : public scheme_runner {
         next = 1;
       } else {
         const double tol = 1e-12 * std::fmax(1.0, std::fabs(t));
-        const auto& nodes = stepper.last_element();
         while (requested(next) < t - tol) {
-          double M[Scheme::k + 1];
-          Scheme::shape((requested(next) - t_last) / (t - t_last), M);
-          typename stepper_type::state_type zi = stepper_type::state_type::Zero();
-          for (int I = 0; I <= Scheme::k; ++I) zi += M[I] * nodes.col(I);
-          emit(zi, requested(next));
+          emit(stepper.value_at(requested(next)), requested(next));  // the element polynomial (43)
           ++next;
         }
         if (std::fabs(requested(next) - t) <= tol) {
@@ -113,9 +109,13 @@ class scheme_adapter final : public scheme_runner {
       t_last = t;
     };
     const auto start = std::chrono::steady_clock::now();
-    out.result = request.nodes
-                     ? integrate_times(stepper, z, request.nodes->cbegin(), request.nodes->cend(), observer, request.retry)
-                     : integrate_const(stepper, z, request.t0, request.T, request.h, observer, request.retry);
+    out.result =
+        request.adaptive
+            ? integrate_adaptive(stepper, z, request.t0, request.T, request.h, request.tolerances, observer,
+                                 request.control)
+        : request.nodes
+            ? integrate_times(stepper, z, request.nodes->cbegin(), request.nodes->cend(), observer, request.retry)
+            : integrate_const(stepper, z, request.t0, request.T, request.h, observer, request.retry);
     if (dt > 0 && t_emitted != t_last) emit(z, t_last);  // the last node, always
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.H0 = energy.H0();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <tfem/integrate.hpp>
+#include <tfem/integrate_adaptive.hpp>
 
 namespace tfem::runner {
 
@@ -24,10 +25,14 @@ struct scheme_description {
   bool supports_extended_refinement = false;
 };
 
-// One run: a uniform step h from t0 to T (integrate_const), or the given nodes.
+// One run: a uniform step h from t0 to T (integrate_const), the given nodes, or step size
+// control from a first step h (integrate_adaptive).
 struct run_request {
   double t0 = 0.0, T = 0.0, h = 0.0;
   const std::vector<double>* nodes = nullptr;  // not null: integrate_times over these
+  bool adaptive = false;                       // integrate_adaptive with these:
+  step_tolerances tolerances;
+  step_size_control control;
   newton_options options;
   integrate_options retry;
   bool extended_refinement = true;

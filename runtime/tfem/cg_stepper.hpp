@@ -83,8 +83,26 @@ class cg_stepper {
   }
 
   // Advances z from t to t + h by solving (41) for d_J = z_J - z_1. On failure z is
-  // left unchanged and the report says why. t is unused: H is autonomous.
-  step_report do_step(state_type& z, time_type /*t*/, time_type h) {
+  // left unchanged and the report says why. H is autonomous: t only places the element in
+  // time for value_at().
+  step_report do_step(state_type& z, time_type t, time_type h) {
+    return step(z, t, h, [](const state_type&, const state_type&, const state_type&, int) { return true; });
+  }
+
+  // One element as do_step, taken only if accept(z_1, z_end, estimate, order) returns true;
+  // otherwise z and the stepper stay as they were and report.committed is false. For step
+  // size control (integrate_adaptive.hpp). estimate is the element's end value minus the
+  // predictor's, an error estimate that costs no extra solve, of order `order` in h: k + 1
+  // when the predictor continued the previous element's polynomial (43), 2 when it was
+  // explicit Euler (the first element, or one that does not continue the last).
+  template <class Accept>
+  step_report try_step(state_type& z, time_type t, time_type h, Accept&& accept) {
+    return step(z, t, h, accept);
+  }
+
+ private:
+  template <class Accept>
+  step_report step(state_type& z, time_type t, time_type h, Accept&& accept) {
     const bool continues = has_history_ && (z.array() == last_end_.array()).all();
     if (!continues) compensation_.setZero();
 
@@ -98,6 +116,8 @@ class cg_stepper {
       report.status = newton_status::singular_mass_matrix;
       return report;
     }
+    const state_type predicted_end = dz.template tail<n_state>();
+    const int auto_memory[3] = {preferred_, steps_until_probe_, probe_interval_};
     unknowns_type x;
     Scheme::unknowns_from_nodes(dz.data(), x.data());
 
@@ -111,6 +131,18 @@ class cg_stepper {
       return report;
     }
     const auto& d = dz;
+    {
+      const state_type end_increment = d.template tail<n_state>();
+      if (!accept(z1, state_type(z1 + end_increment), state_type(end_increment - predicted_end),
+                  continues ? Scheme::k + 1 : 2)) {
+        // As if the step had not been offered: also the automatic iteration's memory.
+        preferred_ = auto_memory[0];
+        steps_until_probe_ = auto_memory[1];
+        probe_interval_ = auto_memory[2];
+        report.committed = false;
+        return report;
+      }
+    }
 
     // Refined end value and its compensation, before anything is updated (on failure the
     // stepper is left as it was).
@@ -136,6 +168,7 @@ class cg_stepper {
       compensation_ = compensation_end;
       last_end_ = z;
       last_h_ = h;
+      last_t_ = t;
       has_history_ = true;
       return report;
     }
@@ -157,13 +190,33 @@ class cg_stepper {
 
     last_end_ = z;
     last_h_ = h;
+    last_t_ = t;
     has_history_ = true;
     return report;
   }
 
+ public:
   // Nodal values z_1..z_{k+1} of the last successful element (for evaluating the
   // element polynomial (43) between nodes, e.g. in the error norm (36)).
   const element_type& last_element() const { return element_; }
+
+  // Dense output: the last successful element's polynomial (43), sum_I M_I(alpha) z_I with
+  // alpha = (t - t_start) / h, at any t of [t_start, t_start + h] (outside it extrapolates,
+  // as the predictor does). Its error between the nodes is O(h^(k+1)), the order of the
+  // degree-k trial functions (for k nodes of Gauss, the collocation polynomial's uniform
+  // order s + 1); at the end node it is the scheme's nodal order (2k with gauss:k or
+  // better). Tested against the pendulum's exact solution (tests/numerics/test_dense_output.cpp).
+  // Before the first step it is the zero state.
+  state_type value_at(time_type t) const {
+    double M[n_nodes];
+    Scheme::shape(last_h_ != 0.0 ? (t - last_t_) / last_h_ : 0.0, M);
+    state_type v = state_type::Zero();
+    for (int I = 0; I < n_nodes; ++I) v += M[I] * element_.col(I);
+    return v;
+  }
+  // Where the last successful element starts and how long it is.
+  time_type last_start() const { return last_t_; }
+  time_type last_step() const { return last_h_; }
 
   // Forgets the previous element (predictor history) and the summation compensation.
   void reset() {
@@ -390,6 +443,7 @@ class cg_stepper {
   state_type last_end_ = state_type::Zero();
   state_type compensation_ = state_type::Zero();
   double last_h_ = 0.0;
+  double last_t_ = 0.0;
   bool has_history_ = false;
   bool compensated_ = true;
   bool extended_ = true;

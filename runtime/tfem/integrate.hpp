@@ -24,6 +24,12 @@ struct [[nodiscard]] integrate_result {
   std::size_t step_fail = 0;          // its number, counting from 1
   step_report last;                   // report of the last step attempted
   std::size_t halvings = 0;           // failed elements retried as two halves
+  // Step size control (integrate_adaptive): steps refused by the error estimate or by the
+  // iteration and retried from the same state, the step sizes of the accepted steps, and
+  // the last scaled error estimate (<= 1 accepted).
+  std::size_t rejected = 0;
+  double h_min_used = NAN, h_max_used = NAN;
+  double last_error_estimate = NAN;
 
   bool ok() const { return status == newton_status::converged; }
 
@@ -55,6 +61,12 @@ struct [[nodiscard]] integrate_result {
                       "non-finite value (NaN or Inf) in H's derivatives, the residual or the increment %s, "
                       "Newton iteration %d, residual norm %.2g",
                       where, last.iterations, last.residual_norm);
+        break;
+      case newton_status::step_size_too_small:
+        std::snprintf(text, sizeof text,
+                      "the step size control needs a step below h_min %s (last error estimate %.2g of the "
+                      "tolerance): lower --h-min or loosen --tol",
+                      where, last_error_estimate);
         break;
       case newton_status::singular_tangent:
         std::snprintf(text, sizeof text, "singular Newton tangent %s in iteration %d, residual norm %.2g", where,

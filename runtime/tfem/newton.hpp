@@ -37,7 +37,10 @@ struct newton_options {
   int max_sweeps = 100;
 };
 
-enum class newton_status { converged, max_iterations, non_finite, singular_tangent, singular_mass_matrix, not_contracting };
+// step_size_too_small: only from integrate_adaptive, when the error estimate (or the
+// iteration) asks for a step below the smallest allowed.
+enum class newton_status { converged, max_iterations, non_finite, singular_tangent, singular_mass_matrix, not_contracting,
+                           step_size_too_small };
 
 inline const char* to_string(newton_status s) {
   switch (s) {
@@ -47,6 +50,7 @@ inline const char* to_string(newton_status s) {
     case newton_status::singular_tangent: return "singular_tangent";
     case newton_status::singular_mass_matrix: return "singular_mass_matrix";
     case newton_status::not_contracting: return "not_contracting";
+    case newton_status::step_size_too_small: return "step_size_too_small";
   }
   return "unknown";
 }
@@ -61,6 +65,7 @@ struct [[nodiscard]] step_report {
   int jacobians = 0;            // tangent or Jacobian evaluations
   double residual_norm = 0.0;   // ||R||_inf of the last residual evaluated
   double increment_norm = 0.0;  // ||dx||_inf of the last Newton update
+  bool committed = true;        // false: solved, but try_step's acceptance test refused it
 };
 
 namespace detail {

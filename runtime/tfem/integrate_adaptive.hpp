@@ -1,0 +1,118 @@
+// Step size control for a cg_stepper, in the style of Boost.Odeint's integrate_adaptive:
+// each element is taken with try_step, whose error estimate is the difference between the
+// element's end value and the predictor's (cg_stepper.hpp: no extra solve); a step whose
+// scaled estimate exceeds 1, or whose iteration fails, is retried from the same state with
+// a smaller step. The energy-exact schemes (exact, discrete-gradient) keep H to round-off
+// under any step sequence, since (20) holds element by element.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <tfem/integrate.hpp>
+#include <tfem/newton.hpp>
+
+namespace tfem {
+
+// The scaled error of a step is max_i |e_i| / (atol + rtol max(|z_1,i|, |z_end,i|)); a step
+// is accepted when it is at most 1. With the predictor's estimate (order k + 1, while the
+// nodes are accurate to order 2k with gauss:k) the error actually made is far below the
+// tolerance for k > 1: tolerances are a knob, as with every controller, not a guarantee.
+struct step_tolerances {
+  double rtol = 1e-8;
+  double atol = 1e-8;
+};
+
+// The controller (Hairer, Norsett & Wanner I, II.4): h_new = h min(fac_max, max(fac_min,
+// safety err^(-1/q))), q the estimate's order; no growth right after a rejection; a failed
+// iteration retries with h fac_failed. h stays in [h_min, h_max]; a step that would need
+// less than h_min ends the integration with step_size_too_small.
+struct step_size_control {
+  double h_min = 0.0;  // 0: 1e-12 of the interval
+  double h_max = std::numeric_limits<double>::infinity();
+  double safety = 0.9;
+  double fac_min = 0.2;
+  double fac_max = 5.0;
+  double fac_failed = 0.25;
+};
+
+namespace detail {
+template <class State>
+double scaled_error(const State& z1, const State& z_end, const State& estimate, const step_tolerances& tol) {
+  double e = 0.0;
+  for (int i = 0; i < estimate.size(); ++i) {
+    const double scale = tol.atol + tol.rtol * std::fmax(std::fabs(z1[i]), std::fabs(z_end[i]));
+    e = std::fmax(e, std::fabs(estimate[i]) / scale);
+  }
+  return std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+}
+}  // namespace detail
+
+// From t0 to exactly t1 (the last step is shortened to end there), starting with step h0.
+// The observer sees the first node and every accepted step's end. result.steps counts the
+// accepted steps, result.rejected the retried ones, result.h_min_used / h_max_used the
+// extremes of the accepted steps (a last step shortened to land on t1 not among them).
+template <class Stepper, class Observer>
+integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_type& z, double t0, double t1,
+                                    double h0, const step_tolerances& tol, Observer&& observer,
+                                    step_size_control control = {}) {
+  using state_type = typename Stepper::state_type;
+  integrate_result result;
+  observer(static_cast<const state_type&>(z), t0);
+  if (!(t1 > t0)) return result;
+  const double h_min = control.h_min > 0.0 ? control.h_min : 1e-12 * (t1 - t0);
+  double h = std::clamp(h0, h_min, control.h_max);
+  double t = t0;
+  bool after_rejection = false;
+  while (t < t1) {
+    // Land on t1: a step that would end within 1e-12 of the interval short of it, or beyond it, ends on it.
+    const bool last = t + h >= t1 - 1e-12 * (t1 - t0);
+    const double step = last ? t1 - t : h;
+    double err = 0.0;
+    int order = 2;
+    auto accept = [&](const state_type& z1, const state_type& z_end, const state_type& estimate, int q) {
+      err = detail::scaled_error(z1, z_end, estimate, tol);
+      order = q;
+      return err <= 1.0;
+    };
+    result.last = stepper.try_step(z, t, step, accept);
+    result.newton_iterations += static_cast<std::size_t>(result.last.iterations);
+    result.fixed_point_sweeps += static_cast<std::size_t>(result.last.sweeps);
+    result.jacobians += static_cast<std::size_t>(result.last.jacobians);
+    const bool solved = result.last.status == newton_status::converged;
+    result.last_error_estimate = solved ? err : NAN;
+    double factor;
+    if (!solved) {
+      factor = control.fac_failed;  // the iteration could not solve the element: a step too large for it
+    } else {
+      factor = err > 0.0 ? control.safety * std::pow(err, -1.0 / order) : control.fac_max;
+      factor = std::clamp(factor, control.fac_min, after_rejection ? 1.0 : control.fac_max);
+    }
+    if (!solved || !result.last.committed) {
+      ++result.rejected;
+      after_rejection = true;
+      if (step <= h_min) {
+        result.status = solved ? newton_status::step_size_too_small : result.last.status;
+        result.t_fail = t;
+        result.step_fail = result.steps + 1;
+        return result;
+      }
+      h = std::max(step * std::min(factor, 0.9), h_min);
+      continue;
+    }
+    after_rejection = false;
+    ++result.steps;
+    ++result.steps_by_kind[static_cast<int>(result.last.used)];
+    if (!last || std::isnan(result.h_min_used)) {
+      result.h_min_used = std::isnan(result.h_min_used) ? step : std::fmin(result.h_min_used, step);
+      result.h_max_used = std::isnan(result.h_max_used) ? step : std::fmax(result.h_max_used, step);
+    }
+    t = last ? t1 : t + step;
+    observer(static_cast<const state_type&>(z), t);
+    // The shortened last step says nothing about the step size the solution wants.
+    if (!last) h = std::clamp(step * factor, h_min, control.h_max);
+  }
+  return result;
+}
+
+}  // namespace tfem
