@@ -103,7 +103,7 @@ std::string cxx() {
   return e && *e ? e : "c++";
 }
 
-// The optimisation flags of the runner cache (generator/src/build_cache.cpp), so that the
+// The optimisation flags of the runner cache (generator/cli/build_cache.cpp), so that the
 // scaling measures what `tfem run` runs.
 std::vector<std::string> runner_optimisation_flags() {
   const char* portable = std::getenv("TFEM_PORTABLE");
@@ -158,7 +158,7 @@ model_row measure(const scaling_model& m, int k, const std::string& form, const 
   const std::string src = TFEM_BENCH_SOURCE_DIR;
   const std::string ns = "tfem_generated::" + m.name + "_k" + std::to_string(k) + "_gauss_" + std::to_string(k) +
                          (form == "auto" ? "" : "_" + form);
-  // The runner cache's flags (generator/src/build_cache.cpp: -O3 -march=native
+  // The runner cache's flags (generator/cli/build_cache.cpp: -O3 -march=native
   // -ffp-contract=off, or -O2 with TFEM_PORTABLE=1), plus bench/ for iterations.hpp.
   std::vector<std::string> compile = {cxx(), "-std=c++17"};
   for (const auto& f : runner_optimisation_flags()) compile.push_back(f);

@@ -15,13 +15,16 @@ add_library(tfem_generator STATIC
   src/emit_tangent.cpp
   src/plan.cpp
   src/pipeline.cpp)
-target_include_directories(tfem_generator PUBLIC src)
+# The pipeline's stages are the public interface (#include <tfem/gen/...>); src/ holds
+# the sources and the emitter's private helpers.
+target_include_directories(tfem_generator PUBLIC include PRIVATE src)
 # Eigen and the runtime's stage_eigenstructure.hpp: the stage table's eigenstructure is
 # computed here with the runtime's own algorithm and emitted as tables.
 target_link_libraries(tfem_generator PUBLIC PkgConfig::GINAC PRIVATE tfem_runtime)
 target_compile_options(tfem_generator PRIVATE -Wall -Wextra)
 
-add_executable(tfem src/main.cpp src/build_cache.cpp src/compare.cpp src/plot.cpp)
+# Everything only the command line uses (the runner cache, compare, plot) is in cli/.
+add_executable(tfem cli/main.cpp cli/build_cache.cpp cli/compare.cpp cli/plot.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

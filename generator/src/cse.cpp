@@ -1,4 +1,4 @@
-#include "cse.hpp"
+#include <tfem/gen/cse.hpp>
 
 #include <cln/integer.h>
 #include <cln/rational.h>
@@ -10,9 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "scheme.hpp"  // to_double
+#include <tfem/gen/scheme.hpp>  // to_double
 
-namespace tfem {
+namespace tfem::gen {
 
 using GiNaC::ex;
 using GiNaC::numeric;
@@ -500,4 +500,4 @@ std::string cse_program::output_code(int handle) const {
   return code(outputs_.at(handle));
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

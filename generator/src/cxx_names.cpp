@@ -1,9 +1,9 @@
-#include "cxx_names.hpp"
+#include <tfem/gen/cxx_names.hpp>
 
 #include <regex>
 #include <set>
 
-namespace tfem {
+namespace tfem::gen {
 
 namespace {
 
@@ -50,4 +50,4 @@ std::string cxx_local(const std::string& name, bool in_natural_kernel) {
 
 std::string cxx_member(const std::string& name) { return is_keyword(name) ? name + "_" : name; }
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -1,4 +1,4 @@
-#include "derive.hpp"
+#include <tfem/gen/derive.hpp>
 
 #include <Eigen/Dense>
 #include <cctype>
@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-namespace tfem {
+namespace tfem::gen {
 namespace {
 
 using GiNaC::ex;
@@ -366,4 +366,4 @@ derived_model derive(const model& m) {
   return d;
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

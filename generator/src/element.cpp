@@ -1,6 +1,6 @@
-#include "element.hpp"
+#include <tfem/gen/element.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 using GiNaC::ex;
 
@@ -53,4 +53,4 @@ master_element make_master_element(int k) {
   return e;
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

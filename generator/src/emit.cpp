@@ -1,6 +1,6 @@
 #include "emit_writer.hpp"
 
-#include "cxx_names.hpp"
+#include <tfem/gen/cxx_names.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <tfem/stage_eigenstructure.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 namespace emit_detail {
 
@@ -425,4 +425,4 @@ std::string emit_header(const derived_model& m, const scheme_tables& s, const sc
   return emit_detail::header_writer(m, s, plan, opt).write();
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -5,7 +5,7 @@
 // kernels and the unrolled tangent assemblies (emit_tangent.cpp).
 #include "emit_writer.hpp"
 
-namespace tfem::emit_detail {
+namespace tfem::gen::emit_detail {
 
 void header_writer::shape() {
   const int k = s_.k;
@@ -130,4 +130,4 @@ void header_writer::discrete_gradient_members() {
   out_ << nodal_mapping;
 }
 
-}  // namespace tfem::emit_detail
+}  // namespace tfem::gen::emit_detail

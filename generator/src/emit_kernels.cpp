@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace tfem::emit_detail {
+namespace tfem::gen::emit_detail {
 
 // Emits `target[i] = expr_i;` for a list of expressions with shared temporaries.
 std::string header_writer::assign_block(const std::vector<ex>& exprs, const std::vector<std::string>& targets,
@@ -584,4 +584,4 @@ bool header_writer::constant_mass_is_diagonal() const {
   return true;
 }
 
-}  // namespace tfem::emit_detail
+}  // namespace tfem::gen::emit_detail

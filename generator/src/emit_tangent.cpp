@@ -7,7 +7,7 @@
 // assemblies of runtime/tfem/forms instead (the same doubles in K).
 #include "emit_writer.hpp"
 
-namespace tfem::emit_detail {
+namespace tfem::gen::emit_detail {
 
 std::map<std::pair<int, int>, int> header_writer::hessian_positions() const {
   const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
@@ -117,4 +117,4 @@ void header_writer::nodal_tangent() {
   out_ << "    return 0;\n  }\n\n";
 }
 
-}  // namespace tfem::emit_detail
+}  // namespace tfem::gen::emit_detail

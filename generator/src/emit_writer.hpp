@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "cse.hpp"
-#include "emit.hpp"
+#include <tfem/gen/cse.hpp>
+#include <tfem/gen/emit.hpp>
 
-namespace tfem::emit_detail {
+namespace tfem::gen::emit_detail {
 
 using GiNaC::ex;
 
@@ -136,4 +136,4 @@ class header_writer {
   std::ostringstream out_;
 };
 
-}  // namespace tfem::emit_detail
+}  // namespace tfem::gen::emit_detail

@@ -1,10 +1,10 @@
-#include "indexed.hpp"
+#include <tfem/gen/indexed.hpp>
 
 #include <cctype>
 #include <set>
 #include <stdexcept>
 
-namespace tfem {
+namespace tfem::gen {
 
 namespace {
 
@@ -116,4 +116,4 @@ std::string array_index(const std::vector<std::string>& entries, const index_ran
   return found.empty() ? "" : *found.begin();
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

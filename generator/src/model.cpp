@@ -1,6 +1,6 @@
-#include "model.hpp"
+#include <tfem/gen/model.hpp>
 
-#include "indexed.hpp"
+#include <tfem/gen/indexed.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <toml.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 namespace {
 
 const char* type_name(const toml::value& v) {
@@ -462,4 +462,4 @@ model read_model_file(const std::string& path) {
   return read_model_string(ss.str(), path);
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

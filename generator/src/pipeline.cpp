@@ -1,8 +1,8 @@
-#include "pipeline.hpp"
+#include <tfem/gen/pipeline.hpp>
 
 #include <stdexcept>
 
-namespace tfem {
+namespace tfem::gen {
 
 void check_scheme_request(int k, const quadrature_spec& q) {
   if (k < 1) throw std::invalid_argument("--k: the polynomial degree must be >= 1 (got " + std::to_string(k) + ")");
@@ -33,4 +33,4 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
   return g;
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -1,8 +1,8 @@
-#include "plan.hpp"
+#include <tfem/gen/plan.hpp>
 
 #include <stdexcept>
 
-namespace tfem {
+namespace tfem::gen {
 
 using GiNaC::ex;
 
@@ -104,4 +104,4 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
   return p;
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

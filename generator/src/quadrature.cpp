@@ -1,4 +1,4 @@
-#include "quadrature.hpp"
+#include <tfem/gen/quadrature.hpp>
 
 #include <cln/float.h>
 #include <cln/real.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace tfem {
+namespace tfem::gen {
 
 using GiNaC::ex;
 using GiNaC::numeric;
@@ -151,4 +151,4 @@ quadrature_rule make_rule(const quadrature_spec& spec) {
   }
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

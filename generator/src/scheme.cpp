@@ -1,10 +1,10 @@
-#include "scheme.hpp"
+#include <tfem/gen/scheme.hpp>
 
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
-namespace tfem {
+namespace tfem::gen {
 
 using GiNaC::ex;
 
@@ -113,4 +113,4 @@ GiNaC::matrix exact_inverse(const GiNaC::matrix& m) {
   }
 }
 
-}  // namespace tfem
+}  // namespace tfem::gen

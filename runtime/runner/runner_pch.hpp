@@ -1,5 +1,5 @@
 // What every runner's translation unit includes before its generated header, precompiled
-// once per cache by `tfem run` (generator/src/build_cache.cpp). A generated header then
+// once per cache by `tfem run` (generator/cli/build_cache.cpp). A generated header then
 // adds only its own scheme.
 #pragma once
 #include <array>

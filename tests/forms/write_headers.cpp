@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
-#include "emit.hpp"
-#include "model.hpp"
-#include "pipeline.hpp"
+#include <tfem/gen/emit.hpp>
+#include <tfem/gen/model.hpp>
+#include <tfem/gen/pipeline.hpp>
 
 namespace {
 
@@ -17,25 +17,25 @@ struct request {
   const char* file;  // relative to the source dir
   int k;
   const char* quadrature;
-  tfem::emitted_iteration iteration;
+  tfem::gen::emitted_iteration iteration;
   int max_unrolled;     // emit_options::max_unrolled_unknowns
   const char* output;   // file name; the namespace is in the header
 };
 
 void write(const std::string& src, const std::string& out, const request& r) {
-  const tfem::model m = tfem::read_model_file(src.empty() ? std::string(r.file) : src + "/" + r.file);
-  const auto q = tfem::parse_quadrature(r.quadrature);
-  tfem::check_scheme_request(r.k, q);
-  const tfem::derived_model d = tfem::derive(m);
-  const tfem::scheme_plan plan = tfem::plan_scheme(d, r.k, q, tfem::form_request::automatic);
-  const tfem::quadrature_rule rule = plan.integrals == tfem::integral_kind::quadrature_rule
+  const tfem::gen::model m = tfem::gen::read_model_file(src.empty() ? std::string(r.file) : src + "/" + r.file);
+  const auto q = tfem::gen::parse_quadrature(r.quadrature);
+  tfem::gen::check_scheme_request(r.k, q);
+  const tfem::gen::derived_model d = tfem::gen::derive(m);
+  const tfem::gen::scheme_plan plan = tfem::gen::plan_scheme(d, r.k, q, tfem::gen::form_request::automatic);
+  const tfem::gen::quadrature_rule rule = plan.integrals == tfem::gen::integral_kind::quadrature_rule
                                          ? plan.rule
-                                         : tfem::make_rule(tfem::parse_quadrature("midpoint"));
-  tfem::emit_options opt;
+                                         : tfem::gen::make_rule(tfem::gen::parse_quadrature("midpoint"));
+  tfem::gen::emit_options opt;
   opt.source_label = r.file;
   opt.iteration = r.iteration;
   opt.max_unrolled_unknowns = r.max_unrolled;
-  std::ofstream(out.empty() ? std::string(r.output) : out + "/" + r.output) << tfem::emit_header(d, tfem::assemble(r.k, rule), plan, opt);
+  std::ofstream(out.empty() ? std::string(r.output) : out + "/" + r.output) << tfem::gen::emit_header(d, tfem::gen::assemble(r.k, rule), plan, opt);
 }
 
 }  // namespace
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   if (argc == 8 && std::string(argv[1]) == "--one") {
     try {
       const std::string iteration = argv[5];
-      write("", "", {argv[2], std::stoi(argv[3]), argv[4], tfem::parse_iteration(iteration), std::stoi(argv[6]),
+      write("", "", {argv[2], std::stoi(argv[3]), argv[4], tfem::gen::parse_iteration(iteration), std::stoi(argv[6]),
                      argv[7]});
     } catch (const std::exception& e) {
       std::fprintf(stderr, "write_headers: %s\n", e.what());
@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: write_headers <source dir> <output dir>\n");
     return 2;
   }
-  using it = tfem::emitted_iteration;
-  constexpr int dflt = tfem::max_unrolled_unknowns;
+  using it = tfem::gen::emitted_iteration;
+  constexpr int dflt = tfem::gen::max_unrolled_unknowns;
   const request requests[] = {
       // Fixed point: one header per form.
       {"models/pendulum.toml", 2, "gauss:2", it::fixed_point, dflt, "fp_pendulum_k2_gauss_2.hpp"},

@@ -4,7 +4,7 @@
 
 #include <regex>
 
-#include "cse.hpp"
+#include <tfem/gen/cse.hpp>
 
 using GiNaC::ex;
 using GiNaC::symbol;
@@ -23,7 +23,7 @@ int count(const std::string& hay, const std::string& needle) {
 
 TEST(Cse, SharedSubexpressionIsComputedOnce) {
   symbol x("x"), y("y");
-  tfem::cse_program prog(plain());
+  tfem::gen::cse_program prog(plain());
   const int a = prog.add_output(GiNaC::sin(x + y) * x);
   const int b = prog.add_output(GiNaC::sin(x + y) * y);
   const std::string temps = prog.temporaries("");
@@ -34,7 +34,7 @@ TEST(Cse, SharedSubexpressionIsComputedOnce) {
 
 TEST(Cse, IntegerPowersAreProductsBySquaring) {
   symbol x("x");
-  tfem::cse_program prog(plain());
+  tfem::gen::cse_program prog(plain());
   const int a = prog.add_output(GiNaC::pow(x, 2));
   const int b = prog.add_output(GiNaC::pow(x, 5));
   const std::string all = prog.temporaries("") + prog.output_code(a) + ";" + prog.output_code(b);
@@ -45,7 +45,7 @@ TEST(Cse, IntegerPowersAreProductsBySquaring) {
 
 TEST(Cse, NegativeAndHalfPowers) {
   symbol x("x"), y("y");
-  tfem::cse_program prog(plain());
+  tfem::gen::cse_program prog(plain());
   const int a = prog.add_output(x / GiNaC::pow(y, 3));
   const int b = prog.add_output(1 / GiNaC::sqrt(x));
   const int c = prog.add_output(GiNaC::pow(x, GiNaC::numeric(3, 2)));
@@ -59,7 +59,7 @@ TEST(Cse, NegativeAndHalfPowers) {
 
 TEST(Cse, MultiplesShareTheirBody) {
   symbol x("x"), y("y");
-  tfem::cse_program prog(plain());
+  tfem::gen::cse_program prog(plain());
   const int a = prog.add_output(GiNaC::cos(x) * y);
   const int b = prog.add_output(-2 * GiNaC::cos(x) * y);
   const std::string all = prog.temporaries("") + prog.output_code(a) + ";" + prog.output_code(b);
@@ -67,22 +67,22 @@ TEST(Cse, MultiplesShareTheirBody) {
 }
 
 TEST(Cse, LiteralsAreLossless) {
-  EXPECT_EQ(tfem::cxx_literal(GiNaC::numeric(2)), "2.0");
-  EXPECT_EQ(tfem::cxx_literal(GiNaC::numeric(1, 3)), "(1.0 / 3)");
-  EXPECT_EQ(tfem::cxx_literal(GiNaC::numeric(0.1)), "0.1");
+  EXPECT_EQ(tfem::gen::cxx_literal(GiNaC::numeric(2)), "2.0");
+  EXPECT_EQ(tfem::gen::cxx_literal(GiNaC::numeric(1, 3)), "(1.0 / 3)");
+  EXPECT_EQ(tfem::gen::cxx_literal(GiNaC::numeric(0.1)), "0.1");
   // A value with 17 significant digits round-trips.
   const double v = 0.21132486540518711;
-  EXPECT_EQ(std::strtod(tfem::cxx_literal(GiNaC::numeric(v)).c_str(), nullptr), v);
+  EXPECT_EQ(std::strtod(tfem::gen::cxx_literal(GiNaC::numeric(v)).c_str(), nullptr), v);
   // Rationals beyond 2^53 are printed as their correctly rounded double.
   const GiNaC::numeric big = GiNaC::numeric("123456789012345678901/7");
-  const std::string s = tfem::cxx_literal(big);
+  const std::string s = tfem::gen::cxx_literal(big);
   EXPECT_EQ(s.find('/'), std::string::npos) << s;
   EXPECT_EQ(std::strtod(s.c_str(), nullptr), 123456789012345678901.0 / 7);
 }
 
 TEST(Cse, SignsAndSubtraction) {
   symbol x("x"), y("y");
-  tfem::cse_program prog(plain());
+  tfem::gen::cse_program prog(plain());
   const int a = prog.add_output(x - 3 * y);
   prog.temporaries("");
   // GiNaC orders the terms of a sum by its own canonical order.

@@ -2,8 +2,8 @@
 // and the eliminated-form ingredients of (24), compared as exact rationals.
 #include <gtest/gtest.h>
 
-#include "element.hpp"
-#include "scheme.hpp"
+#include <tfem/gen/element.hpp>
+#include <tfem/gen/scheme.hpp>
 
 using GiNaC::ex;
 using GiNaC::numeric;
@@ -18,21 +18,21 @@ void expect_row(const GiNaC::matrix& m, int row, std::vector<ex> expected, const
 }
 
 TEST(MasterElement, TestTimesTrialDerivativeIsA4ForK2) {
-  const auto e = tfem::make_master_element(2);
+  const auto e = tfem::gen::make_master_element(2);
   // (A.4): -5 z1 + 4 z2 + z3 and -z1 - 4 z2 + 5 z3, each over 6 h int M~_I f.
   expect_row(e.test_dtrial, 0, {-5, 4, 1}, 6);
   expect_row(e.test_dtrial, 1, {-1, -4, 5}, 6);
 }
 
 TEST(MasterElement, TestTimesTrialDerivativeIsA7ForK3) {
-  const auto e = tfem::make_master_element(3);
+  const auto e = tfem::gen::make_master_element(3);
   expect_row(e.test_dtrial, 0, {-83, 99, -9, -7}, 120);
   expect_row(e.test_dtrial, 1, {-11, -27, 27, 11}, 30);
   expect_row(e.test_dtrial, 2, {7, 9, -99, 83}, 120);
 }
 
 TEST(MasterElement, LinearElementIsTableI) {
-  const auto e = tfem::make_master_element(1);
+  const auto e = tfem::gen::make_master_element(1);
   EXPECT_TRUE((e.M[0] - (1 - e.alpha)).expand().is_zero());
   EXPECT_TRUE((e.M[1] - e.alpha).expand().is_zero());
   expect_row(e.qtilde, 0, {-1, 1}, 1);
@@ -40,10 +40,10 @@ TEST(MasterElement, LinearElementIsTableI) {
 }
 
 TEST(MasterElement, QtildeIsTableIForK2AndK3) {
-  const auto e2 = tfem::make_master_element(2);
+  const auto e2 = tfem::gen::make_master_element(2);
   expect_row(e2.qtilde, 0, {-3, 4, -1}, 1);
   expect_row(e2.qtilde, 1, {1, -4, 3}, 1);
-  const auto e3 = tfem::make_master_element(3);
+  const auto e3 = tfem::gen::make_master_element(3);
   // Table I, k = 3: q~_1 = (-11 q1 + 18 q2 - 9 q3 + 2 q4)/2, q~_2 = (q1 - 27 q2 + 27 q3 - q4)/4... checked
   // through the defining identity instead: q'(alpha) = sum_I M~_I q~_I for every alpha.
   for (int J = 0; J < 4; ++J) {
@@ -55,7 +55,7 @@ TEST(MasterElement, QtildeIsTableIForK2AndK3) {
 }
 
 TEST(MasterElement, ShapeFunctionsAreTableIForK3) {
-  const auto e = tfem::make_master_element(3);
+  const auto e = tfem::gen::make_master_element(3);
   const ex a = e.alpha;
   const numeric t(1, 3), tt(2, 3);
   const std::vector<ex> M = {numeric(-9, 2) * (a - t) * (a - tt) * (a - 1), numeric(27, 2) * (a - tt) * (a - 1) * a,
@@ -65,7 +65,7 @@ TEST(MasterElement, ShapeFunctionsAreTableIForK3) {
 
 TEST(MasterElement, PartitionOfUnityAndExactnessForAnyK) {
   for (int k = 1; k <= 6; ++k) {
-    const auto e = tfem::make_master_element(k);
+    const auto e = tfem::gen::make_master_element(k);
     ex sM = 0, sMt = 0;
     for (const auto& m : e.M) sM += m;
     for (const auto& m : e.Mt) sMt += m;
@@ -83,7 +83,7 @@ TEST(MasterElement, PartitionOfUnityAndExactnessForAnyK) {
 TEST(MasterElement, MomentumRowsOfEq38) {
   // (38) rows 3-4 for k = 2: int M~_I M~_J p~_J with p~ from Table I gives
   // 5/6 p1 - 2/3 p2 - 1/6 p3 and 1/6 p1 + 2/3 p2 - 5/6 p3 (up to the overall sign of (38)).
-  const auto e = tfem::make_master_element(2);
+  const auto e = tfem::gen::make_master_element(2);
   const GiNaC::matrix coeff = e.test_test.mul(e.qtilde);
   expect_row(coeff, 0, {numeric(-5, 6), numeric(2, 3), numeric(1, 6)}, 1);
   expect_row(coeff, 1, {numeric(-1, 6), numeric(-2, 3), numeric(5, 6)}, 1);
@@ -100,7 +100,7 @@ using GiNaC::numeric;
 void expect_eliminated(int k, const std::vector<ex>& R1q, const std::vector<ex>& R1p,
                        const std::vector<std::vector<ex>>& K1, const std::vector<std::vector<ex>>& Pq,
                        const std::vector<ex>& Pp) {
-  const auto t = tfem::eliminate(tfem::make_master_element(k));
+  const auto t = tfem::gen::eliminate(tfem::gen::make_master_element(k));
   for (int I = 0; I < k; ++I) {
     EXPECT_TRUE((t.E(I, 0) - R1q[I]).expand().is_zero()) << "k = " << k << " R1 q row " << I << ": " << t.E(I, 0);
     EXPECT_TRUE((t.e[I] - R1p[I]).expand().is_zero()) << "k = " << k << " R1 p row " << I << ": " << t.e[I];

@@ -7,15 +7,15 @@
 #include <sstream>
 #include <string>
 
-#include "element.hpp"
-#include "model.hpp"
-#include "pipeline.hpp"
-#include "quadrature.hpp"
-#include "scheme.hpp"
+#include <tfem/gen/element.hpp>
+#include <tfem/gen/model.hpp>
+#include <tfem/gen/pipeline.hpp>
+#include <tfem/gen/quadrature.hpp>
+#include <tfem/gen/scheme.hpp>
 
 namespace {
 
-using tfem::emitted_iteration;
+using tfem::gen::emitted_iteration;
 
 bool is_identity_exactly(const GiNaC::matrix& m) {
   for (unsigned r = 0; r < m.rows(); ++r)
@@ -28,19 +28,19 @@ bool is_identity_exactly(const GiNaC::matrix& m) {
 }
 
 TEST(ExactInverse, AinvTimesAIsTheIdentityInRationals) {
-  for (int k = 1; k <= tfem::max_k; ++k) {
-    const auto s = tfem::assemble(k, tfem::make_rule(tfem::parse_quadrature("gauss:" + std::to_string(k))));
-    const GiNaC::matrix Ai = tfem::exact_inverse(s.A);
+  for (int k = 1; k <= tfem::gen::max_k; ++k) {
+    const auto s = tfem::gen::assemble(k, tfem::gen::make_rule(tfem::gen::parse_quadrature("gauss:" + std::to_string(k))));
+    const GiNaC::matrix Ai = tfem::gen::exact_inverse(s.A);
     EXPECT_TRUE(is_identity_exactly(Ai.mul(s.A))) << "k = " << k;
     EXPECT_TRUE(is_identity_exactly(s.A.mul(Ai))) << "k = " << k;
   }
 }
 
 TEST(ExactInverse, EinvTimesEIsTheIdentityInRationals) {
-  for (int k = 1; k <= tfem::max_k; ++k) {
-    const auto el = tfem::eliminate(tfem::make_master_element(k));
+  for (int k = 1; k <= tfem::gen::max_k; ++k) {
+    const auto el = tfem::gen::eliminate(tfem::gen::make_master_element(k));
     const GiNaC::matrix E = el.E_increments();
-    const GiNaC::matrix Ei = tfem::exact_inverse(E);
+    const GiNaC::matrix Ei = tfem::gen::exact_inverse(E);
     EXPECT_TRUE(is_identity_exactly(Ei.mul(E))) << "k = " << k;
     EXPECT_TRUE(is_identity_exactly(E.mul(Ei))) << "k = " << k;
   }
@@ -48,14 +48,14 @@ TEST(ExactInverse, EinvTimesEIsTheIdentityInRationals) {
 
 TEST(ExactInverse, RejectsSingularAndNonRationalMatrices) {
   GiNaC::matrix singular{{1, 2}, {2, 4}};
-  EXPECT_THROW(tfem::exact_inverse(singular), std::invalid_argument);
+  EXPECT_THROW(tfem::gen::exact_inverse(singular), std::invalid_argument);
   GiNaC::matrix irrational{{GiNaC::sqrt(GiNaC::ex(2)), 0}, {0, 1}};
-  EXPECT_THROW(tfem::exact_inverse(irrational), std::invalid_argument);
+  EXPECT_THROW(tfem::gen::exact_inverse(irrational), std::invalid_argument);
 }
 
 std::string header(const std::string& file, int k, const std::string& quadrature, emitted_iteration it) {
-  const auto m = tfem::read_model_file(std::string(TFEM_SOURCE_DIR) + "/" + file);
-  return tfem::generate(m, k, tfem::parse_quadrature(quadrature), file, tfem::form_request::automatic, it).header;
+  const auto m = tfem::gen::read_model_file(std::string(TFEM_SOURCE_DIR) + "/" + file);
+  return tfem::gen::generate(m, k, tfem::gen::parse_quadrature(quadrature), file, tfem::gen::form_request::automatic, it).header;
 }
 
 bool has(const std::string& text, const std::string& word) { return text.find(word) != std::string::npos; }
@@ -103,7 +103,7 @@ TEST(Iteration, AutomaticAndNewtonHeadersHaveEverything) {
       EXPECT_TRUE(has(h, "static int fixed_point_map("));
       EXPECT_TRUE(has(h, "static int residual_tangent("));
       EXPECT_TRUE(has(h, std::string(r.unknowns) == "q increments" ? "force_jacobian(" : "gradient_hessian("));
-      EXPECT_TRUE(has(h, "iteration = \"" + tfem::iteration_name(it) + "\""));
+      EXPECT_TRUE(has(h, "iteration = \"" + tfem::gen::iteration_name(it) + "\""));
     }
 }
 
@@ -123,8 +123,8 @@ TEST(Iteration, SimplifiedNewtonDropsTheTangentOfTheStageFormOnly) {
 TEST(Iteration, NamesRoundTrip) {
   for (const auto it : {emitted_iteration::automatic, emitted_iteration::fixed_point,
                         emitted_iteration::simplified_newton, emitted_iteration::newton})
-    EXPECT_EQ(tfem::parse_iteration(tfem::iteration_name(it)), it);
-  EXPECT_THROW(tfem::parse_iteration("picard"), std::invalid_argument);
+    EXPECT_EQ(tfem::gen::parse_iteration(tfem::gen::iteration_name(it)), it);
+  EXPECT_THROW(tfem::gen::parse_iteration("picard"), std::invalid_argument);
 }
 
 TEST(GeneratedHeader, IncludesOnlyTheFormsEigenAndStandardHeaders) {
@@ -162,9 +162,9 @@ std::string nbody_model(int nb) {
 TEST(LoopTangent, LargeSystemsGetLoopsSmallOnesUnrolledAssignments) {
   // 8 bodies in the plane: n_state = 32; cG(2) gauss:2 has 64 unknowns (unrolled), 9 bodies 72 (loops).
   for (const int nb : {8, 9}) {
-    const auto m = tfem::read_model_string(nbody_model(nb), "nbody.toml");
-    const auto g = tfem::generate(m, 2, tfem::parse_quadrature("gauss:2"), "nbody.toml");
-    const bool loops = 2 * 4 * nb > tfem::max_unrolled_unknowns;
+    const auto m = tfem::gen::read_model_string(nbody_model(nb), "nbody.toml");
+    const auto g = tfem::gen::generate(m, 2, tfem::gen::parse_quadrature("gauss:2"), "nbody.toml");
+    const bool loops = 2 * 4 * nb > tfem::gen::max_unrolled_unknowns;
     EXPECT_EQ(has(g.header, "stage_tangent_loops<scheme>"), loops) << nb << " bodies";
     EXPECT_EQ(has(g.header, "    K[0] = "), !loops) << nb << " bodies";
     EXPECT_EQ(has(g.header, "assembled by the loops of runtime/tfem/forms"), loops) << nb << " bodies";

@@ -2,9 +2,9 @@
 // errors that name the file, the key and the reason.
 #include <gtest/gtest.h>
 
-#include "derive.hpp"
-#include "model.hpp"
-#include "pipeline.hpp"
+#include <tfem/gen/derive.hpp>
+#include <tfem/gen/model.hpp>
+#include <tfem/gen/pipeline.hpp>
 
 namespace {
 
@@ -25,9 +25,9 @@ p = ["0"]
 // Expects derive(read(text)) to fail with a message containing every fragment.
 void expect_error(const std::string& text, std::vector<std::string> fragments) {
   try {
-    tfem::derive(tfem::read_model_string(text, "bad.toml"));
+    tfem::gen::derive(tfem::gen::read_model_string(text, "bad.toml"));
     ADD_FAILURE() << "no error for:\n" << text;
-  } catch (const tfem::input_error& e) {
+  } catch (const tfem::gen::input_error& e) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("bad.toml: ", 0), 0u) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
@@ -43,16 +43,16 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 TEST(Model, ShippedModelsParse) {
   for (const char* f : {"pendulum.toml", "double_pendulum.toml"}) {
-    const auto m = tfem::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/" + f);
-    EXPECT_NO_THROW(tfem::derive(m)) << f;
+    const auto m = tfem::gen::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/" + f);
+    EXPECT_NO_THROW(tfem::gen::derive(m)) << f;
   }
-  const auto dp = tfem::derive(tfem::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml"));
+  const auto dp = tfem::gen::derive(tfem::gen::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/double_pendulum.toml"));
   EXPECT_TRUE(dp.natural());
   EXPECT_EQ(dp.n, 2u);
 }
 
 TEST(Model, GoodModelDerives) {
-  const auto d = tfem::derive(tfem::read_model_string(good, "good.toml"));
+  const auto d = tfem::gen::derive(tfem::gen::read_model_string(good, "good.toml"));
   ASSERT_EQ(d.grad.size(), 2u);
   EXPECT_TRUE(d.hess[0][1].is_zero());
   EXPECT_FALSE(d.hess[1][1].is_zero());
@@ -77,13 +77,13 @@ TEST(Model, BadInputNamesFileKeyAndReason) {
 
 // Numbers stand for expressions: q = [1, 0] reads as q = ["1", "0"], 0.1 as "0.1".
 TEST(Model, NumbersAreAcceptedWhereExpressionsAre) {
-  const auto m = tfem::read_model_string(replace(replace(good, "q = [\"1\"]", "q = [1.25]"), "p = [\"0\"]", "p = [0.1]"),
+  const auto m = tfem::gen::read_model_string(replace(replace(good, "q = [\"1\"]", "q = [1.25]"), "p = [\"0\"]", "p = [0.1]"),
                                          "numbers.toml");
   EXPECT_EQ(m.initial_q, std::vector<std::string>{"1.25"});
   EXPECT_EQ(m.initial_p, std::vector<std::string>{"0.1"});
-  const auto i = tfem::read_model_string(replace(good, "q = [\"1\"]", "q = [-3]"), "integer.toml");
+  const auto i = tfem::gen::read_model_string(replace(good, "q = [\"1\"]", "q = [-3]"), "integer.toml");
   EXPECT_EQ(i.initial_q, std::vector<std::string>{"-3"});
-  EXPECT_NO_THROW(tfem::derive(m));
+  EXPECT_NO_THROW(tfem::gen::derive(m));
   // Names stay strings.
   expect_error(replace(good, "q = [\"q\"]", "q = [1]"), {"[coordinates] q[0]", "expected a string, got an integer"});
 }
@@ -94,9 +94,9 @@ TEST(Model, PowerWrittenAsDoubleStarGetsAHint) {
   expect_error(replace(good, "k*q^2/2", "k*q**2/2"),
                {"hamiltonian", "cannot parse", "'**' at column 16", "write powers with ^"});
   try {
-    tfem::derive(tfem::read_model_string(replace(good, "k*q^2/2", "k*q^^2"), "bad.toml"));
+    tfem::gen::derive(tfem::gen::read_model_string(replace(good, "k*q^2/2", "k*q^^2"), "bad.toml"));
     ADD_FAILURE();
-  } catch (const tfem::input_error& e) {
+  } catch (const tfem::gen::input_error& e) {
     EXPECT_EQ(std::string(e.what()).find("line 0, column 0"), std::string::npos) << e.what();
   }
 }
@@ -119,8 +119,8 @@ q = [1, 0]
 p = [0, 1]
 )";
   const auto by_diagonal =
-      tfem::read_model_string(replace(natural, "MASS", "mass_diagonal = [\"m1\", \"m2\"]"), "d.toml");
-  const auto by_matrix = tfem::read_model_string(
+      tfem::gen::read_model_string(replace(natural, "MASS", "mass_diagonal = [\"m1\", \"m2\"]"), "d.toml");
+  const auto by_matrix = tfem::gen::read_model_string(
       replace(natural, "MASS", "mass_matrix = [[\"m1\", \"0\"], [\"0\", \"m2\"]]"), "m.toml");
   EXPECT_EQ(by_diagonal.mass_matrix, by_matrix.mass_matrix);
   expect_error(replace(natural, "MASS", "mass_diagonal = [\"m1\"]"), {"[natural] mass_diagonal", "expected 2 entries"});
@@ -168,8 +168,8 @@ potential = "k*(x0^2 + x1^2 + x2^2) - m0*m1/sqrt((x0 - x1)^2 + (y0 - y1)^2) - m0
 q = [0, 1, 1, 0, 2, 1]
 p = ["0", "m0", "0", "m1", "0", "m2"]
 )toml";
-  const auto a = tfem::read_model_string(indexed, "indexed.toml");
-  const auto b = tfem::read_model_string(explicit_model, "explicit.toml");
+  const auto a = tfem::gen::read_model_string(indexed, "indexed.toml");
+  const auto b = tfem::gen::read_model_string(explicit_model, "explicit.toml");
   EXPECT_EQ(a.q_names, b.q_names);
   EXPECT_EQ(a.p_names, b.p_names);
   EXPECT_EQ(a.mass_matrix, b.mass_matrix);
@@ -179,8 +179,8 @@ p = ["0", "m0", "0", "m1", "0", "m2"]
   EXPECT_EQ(a.parameters[3].value, 3.0);
   // The same stepper, to the byte (each derive has its own GiNaC symbols, so the
   // expressions themselves cannot be compared).
-  const auto q = tfem::parse_quadrature("gauss:2");
-  EXPECT_EQ(tfem::generate(a, 2, q, "chain.toml").header, tfem::generate(b, 2, q, "chain.toml").header);
+  const auto q = tfem::gen::parse_quadrature("gauss:2");
+  EXPECT_EQ(tfem::gen::generate(a, 2, q, "chain.toml").header, tfem::gen::generate(b, 2, q, "chain.toml").header);
   // Errors name the key.
   expect_error(replace(indexed, "sum(i in body, x{i}^2)", "sum(i in bodies, x{i}^2)"),
                {"[natural] potential", "'bodies' is not an index of [indices]"});
@@ -204,7 +204,7 @@ potential = "sum(i in a, x{i}^2)"
 q = [0, 1]
 p = [0, 0]
 )toml";
-  EXPECT_NO_THROW(tfem::derive(tfem::read_model_string(base, "ok.toml")));
+  EXPECT_NO_THROW(tfem::gen::derive(tfem::gen::read_model_string(base, "ok.toml")));
   expect_error(replace(base, "q = [\"x{a}\"]", "q = [\"x{a}\", \"y{b}\"]"),
                {"[coordinates] q", "several indices"});
   expect_error(replace(base, "sum(i in a, x{i}^2)", "sum(i in a x{i}^2)"), {"[natural] potential", "expected sum("});
@@ -212,7 +212,7 @@ p = [0, 0]
 }
 
 TEST(Model, MissingFileIsAnError) {
-  EXPECT_THROW(tfem::read_model_file("/nonexistent/model.toml"), tfem::input_error);
+  EXPECT_THROW(tfem::gen::read_model_file("/nonexistent/model.toml"), tfem::gen::input_error);
 }
 
 }  // namespace

@@ -7,23 +7,23 @@
 
 #include <cmath>
 
-#include "element.hpp"
-#include "quadrature.hpp"
-#include "scheme.hpp"
+#include <tfem/gen/element.hpp>
+#include <tfem/gen/quadrature.hpp>
+#include <tfem/gen/scheme.hpp>
 
 using GiNaC::ex;
 using GiNaC::numeric;
 
 namespace {
 
-tfem::rk_tableau cg_tableau(int k, const std::string& q) {
-  return tfem::tableau(tfem::assemble(k, tfem::make_rule(tfem::parse_quadrature(q))));
+tfem::gen::rk_tableau cg_tableau(int k, const std::string& q) {
+  return tfem::gen::tableau(tfem::gen::assemble(k, tfem::gen::make_rule(tfem::gen::parse_quadrature(q))));
 }
 
 bool exactly(const ex& a, const ex& b) { return (a - b).expand().is_zero(); }
 
 double abs_diff(const ex& a, const ex& b) {
-  GiNaC::Digits = tfem::quadrature_digits;
+  GiNaC::Digits = tfem::gen::quadrature_digits;
   return std::fabs(GiNaC::ex_to<numeric>(GiNaC::evalf(GiNaC::abs(a - b))).to_double());
 }
 
@@ -70,9 +70,9 @@ TEST(Tableau, GaussKIsGaussLegendreCollocationForKUpTo6) {
   for (int k = 1; k <= 6; ++k) {
     const auto t = cg_tableau(k, "gauss:" + std::to_string(k));
     // Collocation tableau on the same nodes, computed in 60-digit floats.
-    const auto rule = tfem::gauss_legendre(k, /*force_float=*/true);
+    const auto rule = tfem::gen::gauss_legendre(k, /*force_float=*/true);
     const GiNaC::symbol x("x");
-    const auto l = tfem::lagrange_basis(rule.nodes, x);
+    const auto l = tfem::gen::lagrange_basis(rule.nodes, x);
     for (int i = 0; i < k; ++i) {
       EXPECT_LT(abs_diff(t.c[i], rule.nodes[i]), 1e-50) << "k = " << k;
       for (int j = 0; j < k; ++j) {
@@ -81,14 +81,14 @@ TEST(Tableau, GaussKIsGaussLegendreCollocationForKUpTo6) {
         for (int m = 0; m <= pj.degree(x); ++m) aij += pj.coeff(x, m) * GiNaC::pow(rule.nodes[i], m + 1) / (m + 1);
         EXPECT_LT(abs_diff(t.a[i][j], aij), 1e-45) << "k = " << k << " a" << i << j;
       }
-      EXPECT_LT(abs_diff(t.b[i], tfem::integrate_unit(l[i], x)), 1e-45) << "k = " << k;
+      EXPECT_LT(abs_diff(t.b[i], tfem::gen::integrate_unit(l[i], x)), 1e-45) << "k = " << k;
     }
   }
 }
 
 TEST(Quadrature, FloatGaussMatchesClosedFormsAndIntegratesDegree2NMinus1) {
   for (int N = 1; N <= 3; ++N) {
-    const auto exact = tfem::gauss_legendre(N), fl = tfem::gauss_legendre(N, true);
+    const auto exact = tfem::gen::gauss_legendre(N), fl = tfem::gen::gauss_legendre(N, true);
     ASSERT_TRUE(exact.closed_form);
     for (int i = 0; i < N; ++i) {
       EXPECT_LT(abs_diff(exact.nodes[i], fl.nodes[i]), 1e-55);
@@ -96,7 +96,7 @@ TEST(Quadrature, FloatGaussMatchesClosedFormsAndIntegratesDegree2NMinus1) {
     }
   }
   for (int N = 1; N <= 12; ++N) {
-    const auto r = tfem::gauss_legendre(N, true);
+    const auto r = tfem::gen::gauss_legendre(N, true);
     for (int m = 0; m <= 2 * N; ++m) {
       ex s = 0;
       for (int i = 0; i < N; ++i) s += r.weights[i] * GiNaC::pow(r.nodes[i], m);
@@ -108,17 +108,17 @@ TEST(Quadrature, FloatGaussMatchesClosedFormsAndIntegratesDegree2NMinus1) {
 }
 
 TEST(Quadrature, ParsesNamesAndRejectsBadOnes) {
-  EXPECT_EQ(tfem::parse_quadrature("gauss:7").points, 7);
-  EXPECT_EQ(tfem::parse_quadrature("midpoint").name(), "midpoint");
+  EXPECT_EQ(tfem::gen::parse_quadrature("gauss:7").points, 7);
+  EXPECT_EQ(tfem::gen::parse_quadrature("midpoint").name(), "midpoint");
   for (const char* bad : {"gauss:0", "gauss:", "gauss:-1", "gauss:x", "Gauss:2", "simpson", ""})
-    EXPECT_THROW(tfem::parse_quadrature(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(tfem::gen::parse_quadrature(bad), std::invalid_argument) << bad;
 }
 
 TEST(Quadrature, DoublesAreCorrectlyRounded) {
   // xi_1 of 2-point Gauss: 1/2 - sqrt(3)/6 = 0.21132486540518711774542560974902...
-  EXPECT_EQ(tfem::to_double(GiNaC::numeric(1, 2) - GiNaC::sqrt(ex(3)) / 6), 0.21132486540518711774542560974902);
-  EXPECT_EQ(tfem::to_double(GiNaC::numeric(1, 10)), 0.1);
-  EXPECT_EQ(tfem::to_double(GiNaC::numeric(-175, 54)), -175.0 / 54.0);
+  EXPECT_EQ(tfem::gen::to_double(GiNaC::numeric(1, 2) - GiNaC::sqrt(ex(3)) / 6), 0.21132486540518711774542560974902);
+  EXPECT_EQ(tfem::gen::to_double(GiNaC::numeric(1, 10)), 0.1);
+  EXPECT_EQ(tfem::gen::to_double(GiNaC::numeric(-175, 54)), -175.0 / 54.0);
 }
 
 }  // namespace

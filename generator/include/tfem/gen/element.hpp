@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace tfem {
+namespace tfem::gen {
 
 struct master_element {
   int k = 0;
@@ -32,4 +32,4 @@ GiNaC::ex integrate_unit(const GiNaC::ex& f, const GiNaC::symbol& alpha);
 // Lagrange basis on the given nodes, as polynomials in alpha.
 std::vector<GiNaC::ex> lagrange_basis(const std::vector<GiNaC::ex>& nodes, const GiNaC::symbol& alpha);
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -6,11 +6,11 @@
 #pragma once
 #include <string>
 
-#include "derive.hpp"
-#include "plan.hpp"
-#include "scheme.hpp"
+#include <tfem/gen/derive.hpp>
+#include <tfem/gen/plan.hpp>
+#include <tfem/gen/scheme.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 constexpr const char* generator_version = "0.1.0";
 
@@ -35,7 +35,7 @@ constexpr int max_unrolled_unknowns = 64;
 struct emit_options {
   std::string source_label;  // how the banner names the model file (e.g. "models/pendulum.toml")
   emitted_iteration iteration = emitted_iteration::automatic;
-  int max_unrolled_unknowns = tfem::max_unrolled_unknowns;
+  int max_unrolled_unknowns = tfem::gen::max_unrolled_unknowns;
 };
 
 // The namespace of a scheme: tfem_generated::<model>_k<K>_<quadrature id>, with
@@ -47,4 +47,4 @@ std::string scheme_namespace(const derived_model& m, const scheme_plan& p,
 std::string emit_header(const derived_model& m, const scheme_tables& s, const scheme_plan& plan,
                         const emit_options& opt);
 
-}  // namespace tfem
+}  // namespace tfem::gen

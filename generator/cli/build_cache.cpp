@@ -31,7 +31,7 @@
 
 namespace fs = std::filesystem;
 
-namespace tfem {
+namespace tfem::cli {
 
 std::uint64_t fnv1a(const std::string& data, std::uint64_t h) {
   for (unsigned char c : data) {
@@ -345,4 +345,4 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   return r;
 }
 
-}  // namespace tfem
+}  // namespace tfem::cli

@@ -4,10 +4,10 @@
 #pragma once
 #include <string>
 
-namespace tfem {
+namespace tfem::cli {
 
 // Writes DIR/plot.gp and runs gnuplot in DIR; returns 0, or 2 with a one-line error on
 // stderr (no trajectory.csv, or gnuplot missing or failing).
 int plot_run(const std::string& dir);
 
-}  // namespace tfem
+}  // namespace tfem::cli

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace tfem {
+namespace tfem::gen {
 
 // Lossless C++ literal of an exact or float number: integers and small
 // rationals as exact IEEE operations ("2.0", "(1.0 / 3)"), other values as the
@@ -85,4 +85,4 @@ class cse_program {
   mutable bool named_ = false;
 };
 
-}  // namespace tfem
+}  // namespace tfem::gen

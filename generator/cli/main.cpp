@@ -16,10 +16,11 @@
 #include <map>
 #include <optional>
 
+#include <tfem/gen/pipeline.hpp>
+
 #include "build_cache.hpp"
 #include "compare.hpp"
 #include "plot.hpp"
-#include "pipeline.hpp"
 
 #ifndef TFEM_SOURCE_DIR
 #define TFEM_SOURCE_DIR "."
@@ -33,7 +34,8 @@
 
 namespace {
 
-using namespace tfem;
+using namespace tfem::gen;
+using namespace tfem::cli;
 
 struct scheme_choice {
   std::optional<int> k;

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "model.hpp"
+#include <tfem/gen/model.hpp>
 
-namespace tfem {
+namespace tfem::cli {
 
 // One scheme of --schemes: "QUADRATURE" or "k=K:QUADRATURE" (k defaults to 1).
 struct compared_scheme {
@@ -33,6 +33,6 @@ struct compare_request {
 // Runs every scheme (each compiled once, cached), writes DIR/compare.csv, DIR/compare.md,
 // DIR/energy.gp and, with gnuplot installed, DIR/energy.png; prints the table. Returns the
 // exit status: 2 if any run failed (its row says why).
-int compare_schemes(const model& m, const std::string& model_path, const compare_request& request);
+int compare_schemes(const gen::model& m, const std::string& model_path, const compare_request& request);
 
-}  // namespace tfem
+}  // namespace tfem::cli

@@ -8,7 +8,7 @@
 #pragma once
 #include <string>
 
-namespace tfem {
+namespace tfem::gen {
 
 // The identifier of a state variable's local in the kernels ("const double g_ = z[0];");
 // in_natural_kernel: in the natural-form kernels for n > 3, which have more locals.
@@ -17,4 +17,4 @@ std::string cxx_local(const std::string& name, bool in_natural_kernel = false);
 // The member of the generated `parameters` struct (only keywords are renamed: P.k is fine).
 std::string cxx_member(const std::string& name);
 
-}  // namespace tfem
+}  // namespace tfem::gen

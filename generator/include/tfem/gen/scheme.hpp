@@ -11,10 +11,10 @@
 
 #include <vector>
 
-#include "element.hpp"
-#include "quadrature.hpp"
+#include <tfem/gen/element.hpp>
+#include <tfem/gen/quadrature.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 struct scheme_tables {
   int k = 0;
@@ -59,4 +59,4 @@ GiNaC::matrix exact_inverse(const GiNaC::matrix& m);
 // Correctly rounded double of an exact or long-float expression.
 double to_double(const GiNaC::ex& e);
 
-}  // namespace tfem
+}  // namespace tfem::gen

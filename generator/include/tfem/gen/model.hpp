@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace tfem {
+namespace tfem::gen {
 
 // Thrown for any bad input; what() is one line: "<file>: <key>: <reason>".
 class input_error : public std::runtime_error {
@@ -59,4 +59,4 @@ model read_model_file(const std::string& path);
 // Same, from TOML text (for tests and the fuzzer); `file` names it in errors.
 model read_model_string(const std::string& toml_text, const std::string& file);
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -11,7 +11,7 @@
 
 namespace fs = std::filesystem;
 
-namespace tfem {
+namespace tfem::cli {
 
 int plot_run(const std::string& dir) {
   const fs::path csv = fs::path(dir) / "trajectory.csv";
@@ -78,4 +78,4 @@ int plot_run(const std::string& dir) {
   return 0;
 }
 
-}  // namespace tfem
+}  // namespace tfem::cli

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace tfem {
+namespace tfem::cli {
 
 struct compiled_runner {
   std::string executable;
@@ -48,4 +48,4 @@ int run_capture(const std::vector<std::string>& argv, std::string& output);
 // 64-bit FNV-1a: a stable content hash (std::hash is not stable across builds).
 std::uint64_t fnv1a(const std::string& data, std::uint64_t seed = 14695981039346656037ull);
 
-}  // namespace tfem
+}  // namespace tfem::cli

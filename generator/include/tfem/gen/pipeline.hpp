@@ -4,12 +4,12 @@
 #pragma once
 #include <string>
 
-#include "derive.hpp"
-#include "emit.hpp"
-#include "plan.hpp"
-#include "scheme.hpp"
+#include <tfem/gen/derive.hpp>
+#include <tfem/gen/emit.hpp>
+#include <tfem/gen/plan.hpp>
+#include <tfem/gen/scheme.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 // Limits on what the generator accepts: beyond them equally spaced Lagrange
 // elements are badly conditioned and the emitted code grows without use.
@@ -33,4 +33,4 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
                           form_request form = form_request::automatic,
                           emitted_iteration iteration = emitted_iteration::automatic);
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -8,12 +8,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <tfem/gen/pipeline.hpp>
+
 #include "build_cache.hpp"
-#include "pipeline.hpp"
 
 namespace fs = std::filesystem;
 
-namespace tfem {
+namespace tfem::cli {
+
+// The generator's stages, used throughout.
+using namespace tfem::gen;
 
 std::vector<compared_scheme> parse_scheme_list(const std::string& text) {
   std::vector<compared_scheme> out;
@@ -231,4 +235,4 @@ int compare_schemes(const model& m, const std::string& model_path, const compare
   return failures ? 2 : 0;
 }
 
-}  // namespace tfem
+}  // namespace tfem::cli

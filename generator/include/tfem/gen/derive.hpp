@@ -7,9 +7,9 @@
 
 #include <vector>
 
-#include "model.hpp"
+#include <tfem/gen/model.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 using ex_vector = std::vector<GiNaC::ex>;
 using ex_matrix = std::vector<ex_vector>;
@@ -45,4 +45,4 @@ derived_model derive(const model& m);
 // True if every entry of the matrix is identically zero.
 bool all_zero(const ex_matrix& m);
 
-}  // namespace tfem
+}  // namespace tfem::gen

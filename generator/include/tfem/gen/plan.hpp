@@ -14,10 +14,10 @@
 #pragma once
 #include <string>
 
-#include "derive.hpp"
-#include "quadrature.hpp"
+#include <tfem/gen/derive.hpp>
+#include <tfem/gen/quadrature.hpp>
 
-namespace tfem {
+namespace tfem::gen {
 
 enum class integral_kind { quadrature_rule, divided_difference, discrete_gradient };
 enum class system_form { full, eliminated };
@@ -48,4 +48,4 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
 
 std::string form_name(system_form f);
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace tfem {
+namespace tfem::gen {
 
 using index_ranges = std::map<std::string, int>;  // name -> count (values 0..count-1)
 
@@ -23,4 +23,4 @@ std::string expand_indexed(const std::string& text, const index_ranges& ranges,
 // more than one.
 std::string array_index(const std::vector<std::string>& entries, const index_ranges& ranges);
 
-}  // namespace tfem
+}  // namespace tfem::gen

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace tfem {
+namespace tfem::gen {
 
 // The most Gauss points a scheme may use (check_scheme_request): beyond it the emitted
 // code grows without use.
@@ -45,4 +45,4 @@ quadrature_rule gauss_legendre(int N, bool force_float = false);
 // The rule for a standard quadrature spec (gauss, midpoint, trapezoidal).
 quadrature_rule make_rule(const quadrature_spec& spec);
 
-}  // namespace tfem
+}  // namespace tfem::gen
