@@ -7,6 +7,9 @@ add_library(tfem_generator STATIC
   src/element.cpp
   src/quadrature.cpp
   src/scheme.cpp
+  src/cxx_spelling.cpp
+  src/expression_dag.cpp
+  src/cxx_printer.cpp
   src/cse.cpp
   src/cxx_names.cpp
   src/emit.cpp
