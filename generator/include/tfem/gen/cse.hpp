@@ -20,6 +20,9 @@ class cse_program {
   // symbol_name maps a GiNaC symbol to the C++ expression that holds it; it is also
   // the DAG's key of the symbol (deterministic, one per symbol).
   explicit cse_program(std::function<std::string(const GiNaC::symbol&)> symbol_name);
+  // The printer refers to the DAG it prints.
+  cse_program(const cse_program&) = delete;
+  cse_program& operator=(const cse_program&) = delete;
 
   // Registers an output; returns its handle for output_code().
   int add_output(const GiNaC::ex& e);
