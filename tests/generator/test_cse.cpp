@@ -184,7 +184,9 @@ std::string hexfloat(double x) {
 }
 
 TEST(CseCompiled, ProgramsEvaluateTheirExpressions) {
-  const std::string cxx = TFEM_TEST_CXX;
+  // The build's compiler, or $TFEM_TEST_CXX (to try another, or none).
+  const char* env = std::getenv("TFEM_TEST_CXX");
+  const std::string cxx = env && *env ? env : TFEM_TEST_CXX;
   if (!run("'" + cxx + "' --version > /dev/null 2>&1")) GTEST_SKIP() << "no C++ compiler (" << cxx << ")";
   char dir_template[] = "/tmp/tfem_test_cse_XXXXXX";
   ASSERT_NE(mkdtemp(dir_template), nullptr);
