@@ -1,5 +1,6 @@
-// The common-subexpression pass and the C++ printer: shared subexpressions are
-// computed once, integer powers become products, numbers print losslessly.
+// The common-subexpression pass (the expression DAG and the C++ printer): shared
+// subexpressions are computed once, integer powers become products, numbers print
+// losslessly, and the printed code computes the expressions.
 #include <gtest/gtest.h>
 #include <stdlib.h>  // mkdtemp
 
@@ -102,6 +103,35 @@ TEST(Cse, SignsAndSubtraction) {
   // GiNaC orders the terms of a sum by its own canonical order.
   const std::string c = prog.output_code(a);
   EXPECT_TRUE(c == "x - 3.0 * y" || c == "-3.0 * y + x") << c;
+}
+
+TEST(ExpressionDag, CoefficientsStayExact) {
+  symbol x("x");
+  tfem::gen::expression_dag dag([](const symbol& s) { return s.get_name(); });
+  const tfem::gen::dag_node& n = dag.node(dag.add_root(x / 3));
+  EXPECT_EQ(n.op, tfem::gen::dag_op::scale);
+  EXPECT_TRUE(n.value == GiNaC::numeric(1, 3));
+  EXPECT_FALSE(n.negative);
+}
+
+TEST(ExpressionDag, UseCountsAndRepeatedSquaring) {
+  symbol x("x"), y("y");
+  tfem::gen::expression_dag dag([](const symbol& s) { return s.get_name(); });
+  const int a = dag.add_root(GiNaC::sin(x) * y);
+  const int b = dag.add_root(GiNaC::sin(x) + GiNaC::pow(y, 4));
+  const std::vector<int> uses = dag.use_counts();
+  int sin_x = -1, y2 = -1;
+  for (int c : dag.children(a))
+    if (dag.node(c).op == tfem::gen::dag_op::call) sin_x = c;
+  for (int c : dag.children(b))
+    if (dag.node(c).op == tfem::gen::dag_op::square) y2 = dag.node(c).args[0];
+  ASSERT_GE(sin_x, 0);
+  ASSERT_GE(y2, 0);
+  EXPECT_EQ(uses[sin_x], 2);  // one node for both roots
+  // y^4 = (y^2)^2: y^2 is used twice by its square, y twice by y^2 and once by sin(x) y.
+  EXPECT_EQ(dag.node(y2).op, tfem::gen::dag_op::square);
+  EXPECT_EQ(uses[y2], 2);
+  EXPECT_EQ(uses[dag.node(y2).args[0]], 3);
 }
 
 // The printed programs, compiled: the code of each expression, evaluated by the system
