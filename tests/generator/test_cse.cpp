@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <regex>
@@ -221,6 +222,10 @@ TEST(CseCompiled, ProgramsEvaluateTheirExpressions) {
   char dir_template[] = "/tmp/tfem_test_cse_XXXXXX";
   ASSERT_NE(mkdtemp(dir_template), nullptr);
   const std::filesystem::path dir = dir_template;
+  struct remove_on_exit {  // on every exit, failed assertions included
+    std::filesystem::path dir;
+    ~remove_on_exit() { std::filesystem::remove_all(dir); }
+  } cleanup{dir};
 
   // Points: fixed seed, so that a failure reproduces.
   std::mt19937_64 rng(20261217);
@@ -260,7 +265,8 @@ TEST(CseCompiled, ProgramsEvaluateTheirExpressions) {
   const std::string q = "'" + dir.string() + "/";
   ASSERT_TRUE(run("'" + cxx + "' -std=c++17 -O1 -o " + q + "program' " + q + "program.cpp' > " + q +
                   "compile.log' 2>&1"))
-      << "the printed program does not compile; see " << dir / "compile.log";
+      << "the printed program does not compile:\n"
+      << std::string(std::istreambuf_iterator<char>(std::ifstream(dir / "compile.log").rdbuf()), {});
   ASSERT_TRUE(run(q + "program' > " + q + "values.txt'"));
   std::ifstream values(dir / "values.txt");
 
@@ -302,7 +308,6 @@ TEST(CseCompiled, ProgramsEvaluateTheirExpressions) {
     }
   std::string extra;
   EXPECT_FALSE(std::getline(values, extra)) << "the program printed too many values";
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
