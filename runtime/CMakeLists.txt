@@ -22,7 +22,7 @@ if(TARGET CLI11::CLI11)
 endif()
 target_compile_options(tfem_runner PRIVATE -Wall -Wextra)
 # An installed `tfem run` compiles runner/scheme_main.cpp against the installed runtime and
-# links this library (generator/src/installation.cpp finds them from the executable's place).
+# links this library (generator/cli/installation.cpp finds them from the executable's place).
 install(TARGETS tfem_runner ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES runner/scheme_main.cpp runner/scheme_adapter.hpp runner/scheme_runner.hpp runner/runner_pch.hpp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tfem/runner)

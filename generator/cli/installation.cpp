@@ -27,7 +27,7 @@
 
 namespace fs = std::filesystem;
 
-namespace tfem {
+namespace tfem::cli {
 
 namespace {
 
@@ -75,4 +75,4 @@ const installation& this_installation() {
   return at;
 }
 
-}  // namespace tfem
+}  // namespace tfem::cli

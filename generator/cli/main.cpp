@@ -16,11 +16,12 @@
 #include <map>
 #include <optional>
 
+#include <tfem/gen/pipeline.hpp>
+
 #include "build_cache.hpp"
 #include "compare.hpp"
 #include "installation.hpp"
 #include "plot.hpp"
-#include "pipeline.hpp"
 
 #ifndef TFEM_BINARY_DIR
 #define TFEM_BINARY_DIR "."
@@ -31,7 +32,8 @@
 
 namespace {
 
-using namespace tfem;
+using namespace tfem::gen;
+using namespace tfem::cli;
 
 struct scheme_choice {
   std::optional<int> k;

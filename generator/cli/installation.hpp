@@ -5,7 +5,7 @@
 #pragma once
 #include <filesystem>
 
-namespace tfem {
+namespace tfem::cli {
 
 struct installation {
   bool installed = false;                      // running from an installed prefix
@@ -19,4 +19,4 @@ struct installation {
 // source tree's runtime/) and $TFEM_RUNNER_LIBRARY override the runtime and the library.
 const installation& this_installation();
 
-}  // namespace tfem
+}  // namespace tfem::cli
