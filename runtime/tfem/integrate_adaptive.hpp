@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 #include <tfem/integrate.hpp>
 #include <tfem/newton.hpp>
 
@@ -49,6 +50,7 @@ double scaled_error(const State& z1, const State& z_end, const State& estimate, 
 }  // namespace detail
 
 // From t0 to exactly t1 (the last step is shortened to end there), starting with step h0.
+// Throws std::invalid_argument for h0 <= 0, tolerances < 0 (or both 0), h_min > h_max.
 // The observer sees the first node and every accepted step's end. result.steps counts the
 // accepted steps, result.rejected the retried ones, result.h_min_used / h_max_used the
 // extremes of the accepted steps (a last step shortened to land on t1 not among them).
@@ -57,10 +59,18 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
                                     double h0, const step_tolerances& tol, Observer&& observer,
                                     step_size_control control = {}) {
   using state_type = typename Stepper::state_type;
+  // Arguments that would make the loop meaningless (or endless: a NaN step never shrinks
+  // below h_min) are refused before anything is stepped.
+  if (!(h0 > 0.0) || !std::isfinite(h0)) throw std::invalid_argument("integrate_adaptive: h0 must be positive and finite");
+  if (!(tol.rtol >= 0.0 && tol.atol >= 0.0) || !std::isfinite(tol.rtol) || !std::isfinite(tol.atol) ||
+      (tol.rtol == 0.0 && tol.atol == 0.0))
+    throw std::invalid_argument("integrate_adaptive: tolerances must be finite, >= 0 and not both 0");
+  if (!std::isfinite(t0) || !std::isfinite(t1)) throw std::invalid_argument("integrate_adaptive: t0 and t1 must be finite");
+  const double h_min = control.h_min > 0.0 ? control.h_min : 1e-12 * std::fabs(t1 - t0);
+  if (!(h_min <= control.h_max)) throw std::invalid_argument("integrate_adaptive: h_min exceeds h_max");
   integrate_result result;
   observer(static_cast<const state_type&>(z), t0);
   if (!(t1 > t0)) return result;
-  const double h_min = control.h_min > 0.0 ? control.h_min : 1e-12 * (t1 - t0);
   double h = std::clamp(h0, h_min, control.h_max);
   double t = t0;
   bool after_rejection = false;

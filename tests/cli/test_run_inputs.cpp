@@ -238,3 +238,39 @@ TEST(RunInputs, GeneratedHeaderIsTheSameInEveryRun) {
 }
 
 }  // namespace
+
+// --tol: step size control end to end. The discrete gradient keeps H to round-off whatever
+// the steps; summary.json records the controller's figures, and the trajectory has one row
+// per accepted step (its times strictly increasing, the last one exactly T).
+namespace {
+TEST(RunInputs, TolChoosesTheStepsAndSummaryCountsThem) {
+  const std::string dir = work + "/inputs_tol";
+  const auto r = sh(tfem + " run models/kepler.toml --k 1 --quadrature discrete-gradient --set e=0.9 --tol 1e-5 "
+                           "--h 0.01 --T 6.283185307179586 --quiet --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = summary(dir);
+  EXPECT_EQ(j["step_control"], "adaptive");
+  EXPECT_EQ(j["steps_source"], "adaptive");
+  EXPECT_EQ(j["rtol"], 1e-5);
+  EXPECT_EQ(j["atol"], 1e-5);
+  EXPECT_EQ(j["h_first"], 0.01);
+  EXPECT_EQ(j["steps_accepted"], j["steps"]);
+  EXPECT_GE(j["steps_rejected"].get<int>(), 0);
+  // Kepler e = 0.9: the pericentre needs far smaller steps than the apocentre.
+  EXPECT_GT(j["h_max"].get<double>() / j["h_min"].get<double>(), 20.0);
+  EXPECT_LE(j["max_abs_dH"].get<double>(), 1e-13);  // |H0| = 1/2: the bound 1e-13 max(1, |H0|)
+  std::istringstream csv(tfem_test::read_file(dir + "/trajectory.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::size_t rows = 0;
+  double t_prev = -1.0, t = 0.0;
+  while (std::getline(csv, line)) {
+    t = std::stod(line.substr(0, line.find(',')));
+    EXPECT_GT(t, t_prev);
+    t_prev = t;
+    ++rows;
+  }
+  EXPECT_EQ(rows, j["steps"].get<std::size_t>() + 1);
+  EXPECT_EQ(t, 6.283185307179586);
+}
+}  // namespace

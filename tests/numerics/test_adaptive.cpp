@@ -138,6 +138,24 @@ TEST(Adaptive, StepBelowHMinIsAnErrorThatSaysSo) {
   EXPECT_GE(r.result.step_fail, 1u);
 }
 
+TEST(Adaptive, MeaninglessArgumentsAreRefusedBeforeStepping) {
+  using S = tfem_generated::kepler_k2_gauss_2::scheme;
+  tfem::cg_stepper<S> stepper;
+  tfem::cg_stepper<S>::state_type z;
+  S::initial_state(stepper.parameters(), z.data());
+  int observed = 0;
+  auto count = [&](const auto&, double) { ++observed; };
+  EXPECT_THROW((void)tfem::integrate_adaptive(stepper, z, 0.0, 1.0, 0.0, {}, count), std::invalid_argument);
+  EXPECT_THROW((void)tfem::integrate_adaptive(stepper, z, 0.0, 1.0, NAN, {}, count), std::invalid_argument);
+  EXPECT_THROW((void)tfem::integrate_adaptive(stepper, z, 0.0, 1.0, 0.1, {0.0, 0.0}, count), std::invalid_argument);
+  EXPECT_THROW((void)tfem::integrate_adaptive(stepper, z, 0.0, 1.0, 0.1, {-1e-8, 1e-8}, count), std::invalid_argument);
+  tfem::step_size_control control;
+  control.h_min = 0.1;
+  control.h_max = 0.01;
+  EXPECT_THROW((void)tfem::integrate_adaptive(stepper, z, 0.0, 1.0, 0.05, {}, count, control), std::invalid_argument);
+  EXPECT_EQ(observed, 0);
+}
+
 TEST(Adaptive, RejectedStepLeavesStateAndStepperAsTheyWere) {
   using S = tfem_generated::kepler_k2_gauss_2::scheme;
   tfem::cg_stepper<S> a, b;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "central_force_k1_discrete_gradient.hpp"
+#include "energy_run.hpp"
 #include "central_force_k1_gauss_2.hpp"
 #include "double_pendulum_k1_discrete_gradient.hpp"
 #include "double_pendulum_k1_gauss_3.hpp"
@@ -36,58 +37,10 @@ namespace {
 
 constexpr double eps = 2.220446049250313e-16;
 
-// Reproducible step sizes in [lo, hi] (hand-written mapping: std::uniform_real_distribution
-// is not specified bit for bit across standard libraries).
-std::vector<double> random_steps(std::size_t n, double lo, double hi, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<double> h(n);
-  for (auto& x : h) x = lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-  return h;
-}
-
-struct energy_run {
-  double max_dH = 0;          // max_n |H(z_n) - H_0| on the double states
-  double max_floor = 0;       // max_n of 8 eps |z_n|_inf |grad H(z_n)|_1: the representation floor
-  double max_dH_tracked = 0;  // the same for z_n - compensation, H in long double
-  double H0 = 0;
-  std::size_t steps = 0;
-  bool ok = true;
-};
-
-template <class S>
-energy_run run_energy(const std::vector<double>& steps, bool extended_refinement = true) {
-  tfem::cg_stepper<S> st;
-  st.set_extended_refinement(extended_refinement);
-  typename tfem::cg_stepper<S>::state_type z;
-  const auto& P = st.parameters();
-  S::initial_state(P, z.data());
-  energy_run r;
-  r.H0 = S::hamiltonian(P, z.data());
-  long double z0l[S::n_state];
-  for (int i = 0; i < S::n_state; ++i) z0l[i] = z[i];
-  const long double H0l = S::hamiltonian(P, z0l);
-  double t = 0;
-  for (double h : steps) {
-    const auto rep = st.do_step(z, t, h);
-    if (rep.status != tfem::newton_status::converged) {
-      r.ok = false;
-      return r;
-    }
-    t += h;
-    ++r.steps;
-    double g[S::n_state] = {}, gsum = 0;
-    S::gradient(P, z.data(), g);
-    for (double x : g) gsum += std::fabs(x);
-    r.max_dH = std::fmax(r.max_dH, std::fabs(S::hamiltonian(P, z.data()) - r.H0));
-    r.max_floor = std::fmax(r.max_floor, 8 * eps * z.template lpNorm<Eigen::Infinity>() * gsum);
-    long double zl[S::n_state];
-    for (int i = 0; i < S::n_state; ++i) zl[i] = static_cast<long double>(z[i]) - st.compensation()[i];
-    r.max_dH_tracked = std::fmax(r.max_dH_tracked, static_cast<double>(std::fabs(S::hamiltonian(P, zl) - H0l)));
-  }
-  return r;
-}
-
-double bound(const energy_run& r) { return 1e-13 * std::fmax(1.0, std::fabs(r.H0)); }
+using tfem_test::energy_run;
+using tfem_test::random_steps;
+using tfem_test::run_energy;
+double bound(const energy_run& r) { return tfem_test::energy_bound(r); }
 
 std::vector<double> uniform(std::size_t n, double h) { return std::vector<double>(n, h); }
 

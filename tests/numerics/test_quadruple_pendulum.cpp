@@ -29,6 +29,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "energy_run.hpp"
 #include "quadruple_pendulum_k1_discrete_gradient.hpp"
 #include "quadruple_pendulum_k1_gauss_1.hpp"
 #include "quadruple_pendulum_k2_gauss_2.hpp"
@@ -389,52 +390,10 @@ TEST(QuadruplePendulumConvergence, GaussK3IsOrder6) {
 // representation floor 8 eps |z|_inf |grad H|_1 (rounding z to doubles) is printed: here
 // |z|_inf <= 5.3 (p1) along the run and the floor is measured <= 1.8e-13, far below the bound
 // 1e-13 |H_0| = 5.1e-12, so the double states are held to the bound itself.
-std::vector<double> random_steps(std::size_t count, double lo, double hi, std::uint64_t seed) {
-  // Hand-written mapping: std::uniform_real_distribution is not specified bit for bit.
-  std::mt19937_64 rng(seed);
-  std::vector<double> h(count);
-  for (auto& x : h) x = lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-  return h;
-}
-
-struct energy_run {
-  double H0 = 0, max_dH = 0, max_dH_tracked = 0, max_floor = 0;
-  std::size_t steps = 0;
-  bool ok = true;
-};
-
-template <class S>
-energy_run run_energy(const std::vector<double>& steps) {
-  tfem::cg_stepper<S> st;
-  typename tfem::cg_stepper<S>::state_type z;
-  const auto& P = st.parameters();
-  S::initial_state(P, z.data());
-  energy_run r;
-  r.H0 = S::hamiltonian(P, z.data());
-  long double zl[S::n_state];
-  for (int i = 0; i < S::n_state; ++i) zl[i] = z[i];
-  const long double H0l = S::hamiltonian(P, zl);
-  double t = 0;
-  for (double h : steps) {
-    if (st.do_step(z, t, h).status != tfem::newton_status::converged) {
-      r.ok = false;
-      return r;
-    }
-    t += h;
-    ++r.steps;
-    double g[S::n_state];
-    S::gradient(P, z.data(), g);
-    double gsum = 0;
-    for (double x : g) gsum += std::fabs(x);
-    r.max_dH = std::max(r.max_dH, std::fabs(S::hamiltonian(P, z.data()) - r.H0));
-    r.max_floor = std::max(r.max_floor, 8 * kEps * z.template lpNorm<Eigen::Infinity>() * gsum);
-    for (int i = 0; i < S::n_state; ++i) zl[i] = static_cast<long double>(z[i]) - st.compensation()[i];
-    r.max_dH_tracked = std::max(r.max_dH_tracked, static_cast<double>(std::fabs(S::hamiltonian(P, zl) - H0l)));
-  }
-  return r;
-}
-
-double energy_bound(const energy_run& r) { return 1e-13 * std::max(1.0, std::fabs(r.H0)); }
+using tfem_test::energy_bound;
+using tfem_test::energy_run;
+using tfem_test::random_steps;
+using tfem_test::run_energy;
 
 void expect_energy_conserved(const energy_run& r, const char* what) {
   ASSERT_TRUE(r.ok) << what << ": the iteration failed after " << r.steps << " steps";
