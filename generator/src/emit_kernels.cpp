@@ -70,7 +70,7 @@ void header_writer::hamiltonian_functions() {
          << "  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {\n"
          << names.declarations("    ", "z", "T") << temps << "    return " << prog.output_code(h) << ";\n  }\n\n";
   }
-  const auto pat = pattern_of(m_.hess);
+  const auto& pat = pattern_;
   if (with_hessian()) pattern_decl(pat);
   std::vector<std::string> gt;
   for (int i = 0; i < 2 * n_; ++i) gt.push_back("g[" + std::to_string(i) + "]");
@@ -98,8 +98,8 @@ void header_writer::hamiltonian_functions() {
 // H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j. M is factorised numerically
 // (Cholesky); no symbolic inverse.
 void header_writer::natural_functions(bool with_hessian) {
-  const auto st = structure_of(m_);
-  const auto pat = natural_pattern(m_, st);
+  const auto& st = structure_;
+  const auto& pat = pattern_;
   // Up to three degrees of freedom M(q) is inverted numerically in closed form (adjugate
   // over determinant, straight-line scalars): Eigen's general LLT solve costs several times
   // more for such sizes (measured with callgrind in tfem bench). Larger systems keep LLT.

@@ -10,7 +10,7 @@
 namespace tfem::gen::emit_detail {
 
 std::map<std::pair<int, int>, int> header_writer::hessian_positions() const {
-  const auto pat = m_.natural() ? natural_pattern(m_, structure_of(m_)) : pattern_of(m_.hess);
+  const auto& pat = pattern_;
   std::map<std::pair<int, int>, int> entry;
   for (std::size_t e = 0; e < pat.size(); ++e) entry[{pat[e].row, pat[e].col}] = static_cast<int>(e);
   return entry;

@@ -64,8 +64,12 @@ std::vector<hessian_entry> natural_pattern(const derived_model& m, const natural
 
 class header_writer {
  public:
+  // The structure analysis (which Hessian entries can be nonzero; for the natural form also
+  // which derivatives of M) is done once here, and the kernels and the tangents both use it.
   header_writer(const derived_model& m, const scheme_tables& s, const scheme_plan& plan, const emit_options& o)
-      : m_(m), s_(s), plan_(plan), o_(o), n_(static_cast<int>(m.n)) {}
+      : m_(m), s_(s), plan_(plan), o_(o), n_(static_cast<int>(m.n)),
+        structure_(m.natural() ? structure_of(m) : natural_structure{}),
+        pattern_(m.natural() ? natural_pattern(m, structure_) : pattern_of(m.hess)) {}
 
   std::string write();
 
@@ -133,6 +137,8 @@ class header_writer {
   const scheme_plan& plan_;
   const emit_options& o_;
   int n_;
+  const natural_structure structure_;        // natural form only
+  const std::vector<hessian_entry> pattern_;  // the emitted hessian_pattern, in its order
   std::ostringstream out_;
 };
 
