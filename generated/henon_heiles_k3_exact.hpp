@@ -31,6 +31,12 @@ struct scheme {
   static constexpr const char* unknowns = "nodal increments";
   static constexpr std::array<const char*, n_state> state_names{"q1", "q2", "p1", "p2"};
   static constexpr std::array<const char*, n_invariants> invariant_names{};
+  // [events] of the model file: g in events(P, z, out); direction +1 counts g rising
+  // through 0 (g < 0, then g >= 0), -1 falling, 0 both; a terminal event ends the run.
+  static constexpr int n_events = 1;
+  static constexpr std::array<const char*, n_events> event_names{"section"};
+  static constexpr std::array<int, n_events> event_directions{+1};
+  static constexpr std::array<bool, n_events> event_terminal{false};
   static constexpr std::array<double, k + 1> nodes{0.0, (1.0 / 3), (2.0 / 3), 1.0};
 
   // Model parameters, defaults from the model file.
@@ -121,6 +127,13 @@ struct scheme {
 
   // Monitored invariants ([invariants] of the model file).
   static void invariants([[maybe_unused]] const parameters& P, [[maybe_unused]] const double* z, [[maybe_unused]] double* out) {
+  }
+
+  // Event functions g ([events] of the model file); tfem/events.hpp locates their sign
+  // changes on the element polynomial (43).
+  static void events([[maybe_unused]] const parameters& P, [[maybe_unused]] const double* z, double* out) {
+    const double q1 = z[0];
+    out[0] = q1;
   }
 
   // Monomial coefficients of the trial functions M_1..M_{k+1} (11), ascending powers.

@@ -291,6 +291,10 @@ int main(int argc, char** argv) {
   std::string plot_dir;
   auto* plt = app.add_subcommand("plot", "PNGs of a run (coordinates, phase portrait, |H - H0|, invariants) with gnuplot");
   plt->add_option("dir", plot_dir, "the output folder of a tfem run (trajectory.csv)")->required();
+  std::string plot_section;
+  plt->add_option("--section", plot_section,
+                  "X:Y: the state variables of section.png, the points of events.csv (default: the last "
+                  "coordinate and its momentum)");
 
   int tk = 1;
   std::string tquad;
@@ -370,7 +374,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*tab) return cmd_tableau(tk, tquad, json);
-    if (*plt) return plot_run(plot_dir);
+    if (*plt) return plot_run(plot_dir, plot_section);
     // `tfem run` with no model at all: the default comparison (into tfem-out/double_pendulum).
     const bool default_scene = (*run || app.get_subcommands().empty()) && model_path.empty();
     if (*cmp || default_scene) {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "build_cache.hpp"
@@ -13,7 +14,57 @@ namespace fs = std::filesystem;
 
 namespace tfem::cli {
 
-int plot_run(const std::string& dir) {
+namespace {
+// The header of a CSV file; empty if it cannot be read.
+std::vector<std::string> csv_header(const fs::path& path, std::size_t& data_rows) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> columns;
+  data_rows = 0;
+  if (!in || !std::getline(in, line)) return columns;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) columns.push_back(c);
+  while (std::getline(in, line))
+    if (!line.empty()) ++data_rows;
+  return columns;
+}
+
+// gnuplot commands for section.png: the points of events.csv (header event,t,<state>) in
+// the plane of two state variables, one colour per event. Empty string: nothing to plot.
+// Throws std::runtime_error for a --section that names no state variables.
+std::string section_plot(const fs::path& events_csv, const std::vector<std::string>& state, std::size_t ndof,
+                         const std::string& section) {
+  std::size_t rows = 0;
+  const auto columns = csv_header(events_csv, rows);
+  if (columns.size() < 3 || columns[0] != "event" || columns[1] != "t") {
+    if (!section.empty()) throw std::runtime_error("--section: " + events_csv.string() + " is missing or not an events.csv of tfem run");
+    return "";
+  }
+  std::string x = state[ndof - 1], y = state[2 * ndof - 1];
+  if (!section.empty()) {
+    const auto colon = section.find(':');
+    if (colon == std::string::npos) throw std::runtime_error("--section: expected X:Y (two state variables), got '" + section + "'");
+    x = section.substr(0, colon);
+    y = section.substr(colon + 1);
+  }
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 2; i < columns.size(); ++i)
+      if (columns[i] == name) return i + 1;  // gnuplot counts from 1
+    std::string list;
+    for (std::size_t i = 2; i < columns.size(); ++i) list += (i > 2 ? ", " : "") + columns[i];
+    throw std::runtime_error("--section: '" + name + "' is not a state variable (" + list + ")");
+  };
+  const std::size_t cx = column(x), cy = column(y);
+  if (rows == 0) return "";
+  std::ostringstream gp;
+  gp << "set output 'section.png'\nset title 'events: " << x << ", " << y << " (" << rows << " points)'\n"
+     << "unset logscale y\nset format y '%g'\nset xlabel '" << x << "'\nset ylabel '" << y << "'\n"
+     << "plot 'events.csv' every ::1 using " << cx << ":" << cy << " with points pointtype 7 pointsize 0.3 title ''\n";
+  return gp.str();
+}
+}  // namespace
+
+int plot_run(const std::string& dir, const std::string& section) {
   const fs::path csv = fs::path(dir) / "trajectory.csv";
   std::ifstream in(csv);
   if (!in) {
@@ -65,6 +116,15 @@ int plot_run(const std::string& dir) {
          << "))) with lines title '" << columns[c] << "'";
     gp << "\n";
   }
+  std::string events_plot;
+  try {
+    std::vector<std::string> state(columns.begin() + 1, columns.begin() + std::ptrdiff_t(h_col));
+    events_plot = section_plot(fs::path(dir) / "events.csv", state, ndof, section);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tfem: error: %s\n", e.what());
+    return 2;
+  }
+  gp << events_plot;
   gp.close();
   std::string out;
   if (run_capture({"sh", "-c", "cd '" + dir + "' && gnuplot plot.gp"}, out) != 0) {
@@ -73,8 +133,8 @@ int plot_run(const std::string& dir) {
                  dir.c_str(), line.c_str());
     return 2;
   }
-  std::printf("wrote %s/coordinates.png, phase.png, energy.png%s (script: plot.gp)\n", dir.c_str(),
-              columns.size() > h_col + 1 ? ", invariants.png" : "");
+  std::printf("wrote %s/coordinates.png, phase.png, energy.png%s%s (script: plot.gp)\n", dir.c_str(),
+              columns.size() > h_col + 1 ? ", invariants.png" : "", events_plot.empty() ? "" : ", section.png");
   return 0;
 }
 

@@ -357,6 +357,8 @@ derived_model derive(const model& m) {
   for (std::size_t i = 0; i < m.invariants.size(); ++i)
     d.invariants.push_back(reader.parse(m.invariants[i].text, "[invariants] " + m.invariants[i].name, all,
                                         "coordinates, momenta and parameters"));
+  for (const auto& e : m.events)
+    d.events.push_back(reader.parse(e.text, "[events] " + e.name, all, "coordinates, momenta and parameters"));
   if (!m.time_scale.empty()) {
     const std::string key = "[step_control] time_scale";
     d.time_scale = reader.parse(m.time_scale, key, all, "coordinates, momenta and parameters");

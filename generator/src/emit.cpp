@@ -125,6 +125,7 @@ std::string header_writer::write() {
   else hamiltonian_functions();
   if (eliminated()) eliminated_functions();
   invariants();
+  if (!m_.events.empty()) events();
   if (m_.has_time_scale()) time_scale();
   shape();
   vector_field();
@@ -215,6 +216,22 @@ void header_writer::sizes() {
        << ";\n"
        << "  static constexpr std::array<const char*, n_state> state_names{" << join(names, ", ") << "};\n"
        << "  static constexpr std::array<const char*, n_invariants> invariant_names{" << join(inv, ", ") << "};\n";
+  if (!src.events.empty()) {
+    std::vector<std::string> names, directions, terminal;
+    for (const auto& e : src.events) {
+      names.push_back(quoted(e.name));
+      directions.push_back(e.direction == event_direction::rising    ? "+1"
+                           : e.direction == event_direction::falling ? "-1"
+                                                                          : "0");
+      terminal.push_back(e.terminal ? "true" : "false");
+    }
+    out_ << "  // [events] of the model file: g in events(P, z, out); direction +1 counts g rising\n"
+         << "  // through 0 (g < 0, then g >= 0), -1 falling, 0 both; a terminal event ends the run.\n"
+         << "  static constexpr int n_events = " << src.events.size() << ";\n"
+         << "  static constexpr std::array<const char*, n_events> event_names{" << join(names, ", ") << "};\n"
+         << "  static constexpr std::array<int, n_events> event_directions{" << join(directions, ", ") << "};\n"
+         << "  static constexpr std::array<bool, n_events> event_terminal{" << join(terminal, ", ") << "};\n";
+  }
   std::vector<std::string> nodes;
   for (const auto& a : s_.element.trial_nodes) nodes.push_back(entry_literal(a));
   out_ << "  static constexpr std::array<double, k + 1> nodes{" << join(nodes, ", ") << "};\n\n";

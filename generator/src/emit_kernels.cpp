@@ -43,6 +43,16 @@ void header_writer::invariants() {
        << simple_function(m_.invariants, targets) << "  }\n\n";
 }
 
+void header_writer::events() {
+  std::vector<std::string> targets;
+  for (std::size_t i = 0; i < m_.events.size(); ++i) targets.push_back("out[" + std::to_string(i) + "]");
+  out_ << "  // Event functions g ([events] of the model file); tfem/events.hpp locates their sign\n"
+       << "  // changes on the element polynomial (43).\n";
+  out_ << "  static void events([[maybe_unused]] const parameters& P, [[maybe_unused]] const double* z, "
+          "double* out) {\n"
+       << simple_function(m_.events, targets) << "  }\n\n";
+}
+
 void header_writer::time_scale() {
   std::vector<ex> exprs{m_.time_scale};
   exprs.insert(exprs.end(), m_.time_scale_gradient.begin(), m_.time_scale_gradient.end());

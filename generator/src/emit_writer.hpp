@@ -105,6 +105,7 @@ class header_writer {
                               const std::string& type = "double");
   void initial_state();
   void invariants();
+  void events();
   void time_scale();
   void pattern_decl(const std::vector<hessian_entry>& pat);
   void hamiltonian_functions();

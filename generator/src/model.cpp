@@ -175,15 +175,46 @@ class reader {
                     ")");
   }
 
+  // One [events] entry: a bare expression, or a table with expression, direction, terminal.
+  template <class Claim>
+  event_definition event_at(const std::string& name, const toml::value& v, Claim& claim) const {
+    const std::string key = "[events] " + name;
+    claim(name, key);
+    if (name == "H" || name == "t") fail(key, "'" + name + "' is a column of trajectory.csv already");
+    event_definition e;
+    e.name = name;
+    if (!v.is_table()) {
+      e.text = string_at(v, key);
+      return e;
+    }
+    only_keys(v, key, {"expression", "direction", "terminal"});
+    const auto* expr = find(v, "expression");
+    if (!expr) fail(key + " expression", "missing (the event function g(q, p), an expression)");
+    e.text = string_at(*expr, key + " expression");
+    if (const auto* dir = find(v, "direction")) {
+      const std::string d = text_at(*dir, key + " direction");
+      if (d == "rising") e.direction = event_direction::rising;
+      else if (d == "falling") e.direction = event_direction::falling;
+      else if (d == "both") e.direction = event_direction::both;
+      else
+        fail(key + " direction", "'" + d + "' is not a direction: rising (g from < 0 to >= 0), falling or both");
+    }
+    if (const auto* term = find(v, "terminal")) {
+      if (!term->is_boolean()) fail(key + " terminal", std::string("expected true or false, got ") + type_name(*term));
+      e.terminal = term->as_boolean();
+    }
+    return e;
+  }
+
   model read(const toml::value& root) const {
     model m;
     m.file = file_;
     only_keys(root, "", {"name", "title", "hamiltonian", "indices", "parameters", "coordinates", "natural",
-                         "invariants", "step_control", "initial", "scene"});
+                         "invariants", "events", "step_control", "initial", "scene"});
     // TOML puts every key after a [table] header into that table: a top-level key written
     // below one lands there (and `hamiltonian` was then reported missing).
     for (const auto& [table, value] : root.as_table()) {
-      if (!value.is_table() || table == "invariants") continue;  // invariants are named by the user
+      if (!value.is_table() || table == "invariants" || table == "events") continue;  // named by the user
       for (const char* top : {"name", "title", "hamiltonian"})
         if (value.as_table().count(top))
           fail("[" + table + "] " + top, std::string("'") + top +
@@ -315,6 +346,13 @@ class reader {
         if (kv.first == "H" || kv.first == "t") fail(key, "'" + kv.first + "' is a column of trajectory.csv already");
         m.invariants.push_back({kv.first, string_at(*kv.second, key)});
       }
+    }
+
+    if (const auto* ev = find(root, "events")) {
+      if (!ev->is_table()) fail("[events]", "expected a table");
+      std::map<std::string, const toml::value*> sorted;
+      for (const auto& kv : ev->as_table()) sorted[kv.first] = &kv.second;
+      for (const auto& kv : sorted) m.events.push_back(event_at(kv.first, *kv.second, claim));
     }
 
     if (const auto* sc = find(root, "step_control")) {

@@ -267,6 +267,24 @@ class csv_sink final : public node_sink {
     std::fputc('\n', file_.get());
   }
 
+  // events.csv beside trajectory.csv (models with [events]): header event,t,<state names>,
+  // one row per located event in time order, the state from the element polynomial.
+  void open_events(const std::string& path, const scheme_description& d) {
+    events_.reset(std::fopen(path.c_str(), "w"));
+    if (!events_) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
+    event_names_ = d.event_names;
+    std::fputs("event,t", events_.get());
+    for (const auto& name : d.state_names) std::fprintf(events_.get(), ",%s", name.c_str());
+    std::fputc('\n', events_.get());
+  }
+
+  void event(int index, double t, const double* z) override {
+    if (!events_) return;
+    std::fprintf(events_.get(), "%s,%.17g", event_names_[std::size_t(index)].c_str(), t);
+    for (std::size_t i = 0; i < n_state_; ++i) std::fprintf(events_.get(), ",%.17g", z[i]);
+    std::fputc('\n', events_.get());
+  }
+
   void operator()(double t, const double* z, double H, const double* invariants) override {
     progress_(t);
     last_[0] = t;
@@ -281,7 +299,8 @@ class csv_sink final : public node_sink {
     if (pending_) write_last();
     pending_ = false;
     std::fflush(file_.get());
-    return !std::ferror(file_.get());
+    if (events_) std::fflush(events_.get());
+    return !std::ferror(file_.get()) && !(events_ && std::ferror(events_.get()));
   }
   std::size_t rows() const { return rows_; }
 
@@ -295,7 +314,8 @@ class csv_sink final : public node_sink {
   struct closer {
     void operator()(std::FILE* f) const { std::fclose(f); }
   };
-  std::unique_ptr<std::FILE, closer> file_;
+  std::unique_ptr<std::FILE, closer> file_, events_;
+  std::vector<std::string> event_names_;
   std::size_t every_;
   progress_bar& progress_;
   std::size_t n_state_, n_invariants_;
@@ -655,12 +675,16 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     fs::create_directories(out);
     const std::string csv_path = (fs::path(out) / "trajectory.csv").string();
     const std::string json_path = (fs::path(out) / "summary.json").string();
+    const std::string events_path = (fs::path(out) / "events.csv").string();
+    // A stale events.csv from an earlier run of another model would look like this run's.
+    if (d.event_names.empty()) fs::remove(events_path);
 
     run_outcome outcome;
     std::size_t rows = 0;
     {
       progress_bar progress(t0, T, !quiet);
       csv_sink csv(csv_path, d, every, progress);
+      if (!d.event_names.empty()) csv.open_events(events_path, d);
       outcome = scheme.run(request, csv);
       progress.finish();
       if (!csv.finish()) return error("writing " + csv_path + " failed");
@@ -728,6 +752,15 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     summary["output_rows"] = rows;
     summary["wall_seconds"] = outcome.wall_seconds;
     summary["ns_per_step"] = std::isfinite(ns_per_step) ? nlohmann::json(ns_per_step) : nlohmann::json(nullptr);
+    if (!d.event_names.empty()) {
+      nlohmann::json counts = nlohmann::json::object();
+      for (std::size_t i = 0; i < d.event_names.size(); ++i) counts[d.event_names[i]] = outcome.event_counts[i];
+      summary["events"] = counts;
+      summary["stopped_by_event"] = outcome.stopped_by_event >= 0
+                                        ? nlohmann::json(d.event_names[std::size_t(outcome.stopped_by_event)])
+                                        : nlohmann::json(nullptr);
+    }
+    summary["t_end"] = outcome.t_end;
     summary["warnings"] = warnings;
     summary["status"] = result.message();
     std::ofstream json_file(json_path);
@@ -766,10 +799,21 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
       for (std::size_t i = 0; i < d.invariant_names.size(); ++i)
         std::printf("  max |%s_n - %s_0|%*s%.3e\n", d.invariant_names[i].c_str(), d.invariant_names[i].c_str(),
                     int(std::max<long>(1, 6 - 2 * long(d.invariant_names[i].size()))), "", outcome.max_abs_dI[i]);
+      if (!d.event_names.empty()) {
+        std::string counts;
+        for (std::size_t i = 0; i < d.event_names.size(); ++i)
+          counts += (i ? ", " : "") + d.event_names[i] + " " + std::to_string(outcome.event_counts[i]);
+        std::printf("  events             %s%s\n", counts.c_str(),
+                    outcome.stopped_by_event >= 0 ? "  (stopped by a terminal event)" : "");
+        if (outcome.stopped_by_event >= 0)
+          std::printf("  stopped            at t = %.17g by %s\n", outcome.t_end,
+                      d.event_names[std::size_t(outcome.stopped_by_event)].c_str());
+      }
       std::printf("  wall time          %.3f s (%.0f ns per step, output included)\n", outcome.wall_seconds,
                   std::isfinite(ns_per_step) ? ns_per_step : 0.0);
       std::printf("  wrote              %s (%zu rows)\n                     %s\n", csv_path.c_str(), rows,
                   json_path.c_str());
+      if (!d.event_names.empty()) std::printf("                     %s\n", events_path.c_str());
     }
     if (!result.ok()) return error(result.message());
     return 0;

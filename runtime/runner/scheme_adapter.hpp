@@ -10,6 +10,7 @@
 #include <utility>
 
 #include <tfem/cg_stepper.hpp>
+#include <tfem/events.hpp>
 #include <tfem/integrate.hpp>
 #include <tfem/integrate_adaptive.hpp>
 #include <tfem/integrate_reversible.hpp>
@@ -49,6 +50,11 @@ class scheme_adapter final : public scheme_runner {
     }
     d_.supports_extended_refinement = stepper_type::supports_extended_refinement;
     d_.has_time_scale = has_time_scale<Scheme>::value;
+    if constexpr (has_events<Scheme>::value)
+      for (int e = 0; e < Scheme::n_events; ++e) {
+        d_.event_names.emplace_back(Scheme::event_names[std::size_t(e)]);
+        d_.event_terminal.push_back(Scheme::event_terminal[std::size_t(e)]);
+      }
   }
 
   const scheme_description& describe() const override { return d_; }
@@ -88,8 +94,7 @@ class scheme_adapter final : public scheme_runner {
     std::size_t next = 0;  // index i of the next requested time t0 + i dt
     double t_last = request.t0, t_emitted = NAN;
     auto requested = [&](std::size_t i) { return request.t0 + double(i) * dt; };
-    auto observer = [&](const typename stepper_type::state_type& state, double t) {
-      energy(state, t);
+    auto output = [&](const typename stepper_type::state_type& state, double t) {
       if (!(dt > 0)) {
         emit(state, t);
       } else if (next == 0) {
@@ -110,16 +115,49 @@ class scheme_adapter final : public scheme_runner {
       }
       t_last = t;
     };
+    // The energy monitor sees the nodes only: a state interpolated between them (dense
+    // output, a terminal event) carries the polynomial's O(h^(k+1)) error in H.
+    auto observer = [&](const typename stepper_type::state_type& state, double t) {
+      energy(state, t);
+      output(state, t);
+    };
+    auto drive = [&](auto& obs) {
+      return request.reversible ? reversible(stepper, z, request, obs)
+             : request.adaptive
+                 ? integrate_adaptive(stepper, z, request.t0, request.T, request.h, request.tolerances, obs,
+                                      request.control)
+             : request.nodes
+                 ? integrate_times(stepper, z, request.nodes->cbegin(), request.nodes->cend(), obs, request.retry)
+                 : integrate_const(stepper, z, request.t0, request.T, request.h, obs, request.retry);
+    };
     const auto start = std::chrono::steady_clock::now();
-    out.result =
-        request.reversible ? reversible(stepper, z, request, observer)
-        : request.adaptive
-            ? integrate_adaptive(stepper, z, request.t0, request.T, request.h, request.tolerances, observer,
-                                 request.control)
-        : request.nodes
-            ? integrate_times(stepper, z, request.nodes->cbegin(), request.nodes->cend(), observer, request.retry)
-            : integrate_const(stepper, z, request.t0, request.T, request.h, observer, request.retry);
+    if constexpr (has_events<Scheme>::value) {
+      event_detector<Scheme> detector(P);
+      out.event_counts.assign(std::size_t(Scheme::n_events), 0);
+      auto on_hit = [&](const typename event_detector<Scheme>::hit_type& hit) {
+        ++out.event_counts[std::size_t(hit.event)];
+        sink.event(hit.event, hit.t, hit.z.data());
+      };
+      auto with_events = [&](const typename stepper_type::state_type& state, double t) {
+        if (!detector.started()) {
+          detector.start(state);
+        } else if (!detector.after_step(stepper, on_hit)) {
+          output(detector.terminal_hit().z, detector.terminal_hit().t);  // the run ends on the event
+          return false;
+        }
+        observer(state, t);
+        return true;
+      };
+      out.result = drive(with_events);
+      if (detector.stopped()) {
+        z = detector.terminal_hit().z;
+        out.stopped_by_event = detector.terminal_hit().event;
+      }
+    } else {
+      out.result = drive(observer);
+    }
     if (dt > 0 && t_emitted != t_last) emit(z, t_last);  // the last node, always
+    out.t_end = t_last;
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.H0 = energy.H0();
     out.H_final = energy.H_final();

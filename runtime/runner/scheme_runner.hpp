@@ -6,6 +6,7 @@
 // Only this header is shared, so the per-scheme compile never parses CLI11 or
 // nlohmann/json (they were about 7 of the 16 s a small runner took to compile).
 #pragma once
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct scheme_description {
   std::vector<double> parameter_defaults;    // their values in the model file
   bool supports_extended_refinement = false;
   bool has_time_scale = false;  // [step_control] time_scale: reversible step control possible
+  std::vector<std::string> event_names;  // [events], in order; empty: none
+  std::vector<bool> event_terminal;
 };
 
 // One run: a uniform step h from t0 to T (integrate_const), the given nodes, step size
@@ -53,6 +56,9 @@ struct run_outcome {
   double H0 = 0.0, H_final = 0.0, max_abs_dH = 0.0, e_H = 0.0;
   std::vector<double> max_abs_dI;       // order of invariant_names
   double wall_seconds = 0.0;            // the stepping loop, observers included
+  std::vector<std::size_t> event_counts;  // order of event_names
+  int stopped_by_event = -1;            // >= 0: this terminal event ended the run
+  double t_end = NAN;                   // where the run ended (the terminal event's time)
 };
 
 // Receives every time node: t, the state (n_state values), H and the invariants.
@@ -60,6 +66,9 @@ class node_sink {
  public:
   virtual ~node_sink() = default;
   virtual void operator()(double t, const double* z, double H, const double* invariants) = 0;
+  // An event located on the element polynomial (tfem/events.hpp): its index in
+  // event_names, its time and the state there. Called before the node that ends its element.
+  virtual void event(int /*index*/, double /*t*/, const double* /*z*/) {}
 };
 
 // The compiled scheme, seen through virtual calls (one per time node: negligible against

@@ -1,11 +1,13 @@
 // Integration loops in the style of Boost.Odeint: repeated do_step over a sequence of
 // time nodes, an observer called at the first node and after every successful step.
-// They stop at the first failed step and say where and why.
+// They stop at the first failed step and say where and why, and where an observer that
+// returns bool returns false (a terminal event, tfem/events.hpp).
 #pragma once
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 #include <tfem/newton.hpp>
 
 namespace tfem {
@@ -30,6 +32,8 @@ struct [[nodiscard]] integrate_result {
   std::size_t rejected = 0;
   double h_min_used = NAN, h_max_used = NAN;
   double last_error_estimate = NAN;
+  // The observer returned false at the last node it saw: the loop stopped there, not failed.
+  bool stopped = false;
 
   bool ok() const { return status == newton_status::converged; }
 
@@ -95,9 +99,30 @@ struct integrate_options {
 };
 
 namespace detail {
+// Observers return void, or bool: false asks the loop to stop after this node. Only a
+// plain bool counts, so that an observer returning anything else is never read as "stop".
+template <class Observer, class State>
+bool notify(Observer& observer, const State& z, double t) {
+  if constexpr (std::is_same_v<std::invoke_result_t<Observer&, const State&, double>, bool>) {
+    return observer(z, t);
+  } else {
+    observer(z, t);
+    return true;
+  }
+}
+
+// notify(), recording a stop in result.
+template <class Observer, class State>
+bool keep_going(Observer& observer, const State& z, double t, integrate_result& result) {
+  if (notify(observer, z, t)) return true;
+  result.stopped = true;
+  return false;
+}
+
 // One element from t to t + h. If it fails and halvings remain, the element is retried as
 // two of h/2 (recursively); the observer sees the node in the middle of each split. Returns
-// false, with the failure recorded in result, if the step could not be completed.
+// false, with the failure recorded in result, if the step could not be completed (or the
+// observer stopped the loop at the node in the middle: result.stopped).
 template <class Stepper, class Observer>
 bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double h, int halvings,
              integrate_result& result, Observer& observer) {
@@ -113,7 +138,8 @@ bool advance(Stepper& stepper, typename Stepper::state_type& z, double t, double
   if (halvings > 0) {
     ++result.halvings;
     if (!advance(stepper, z, t, 0.5 * h, halvings - 1, result, observer)) return false;
-    observer(static_cast<const typename Stepper::state_type&>(z), t + 0.5 * h);
+    if (!keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t + 0.5 * h, result))
+      return false;
     return advance(stepper, z, t + 0.5 * h, 0.5 * h, halvings - 1, result, observer);
   }
   result.status = result.last.status;
@@ -128,10 +154,12 @@ template <class Stepper, class Observer>
 integrate_result integrate_n_steps(Stepper& stepper, typename Stepper::state_type& z, double t0, double h,
                                    std::size_t n, Observer&& observer, integrate_options options = {}) {
   integrate_result result;
-  observer(static_cast<const typename Stepper::state_type&>(z), t0);
+  if (!detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t0, result)) return result;
   for (std::size_t i = 0; i < n; ++i) {
     if (!detail::advance(stepper, z, t0 + double(i) * h, h, options.max_halvings, result, observer)) break;
-    observer(static_cast<const typename Stepper::state_type&>(z), t0 + double(i + 1) * h);
+    if (!detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t0 + double(i + 1) * h,
+                            result))
+      break;
   }
   return result;
 }
@@ -149,7 +177,7 @@ template <class Stepper, class Observer>
 integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type& z, double t0, double t1,
                                  double h, Observer&& observer, integrate_options options = {}) {
   integrate_result result;
-  observer(static_cast<const typename Stepper::state_type&>(z), t0);
+  if (!detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t0, result)) return result;
   const double ratio = (t1 - t0) / h;
   if (!(ratio > 0.0)) return result;
   const double nearest = std::round(ratio);
@@ -161,7 +189,7 @@ integrate_result integrate_const(Stepper& stepper, typename Stepper::state_type&
     const double t_next = i + 1 == n ? t1 : t0 + double(i + 1) * h;
     const double step = i + 1 == n ? t1 - t : h;  // the last element ends exactly on t1
     if (!detail::advance(stepper, z, t, step, options.max_halvings, result, observer)) break;
-    observer(static_cast<const typename Stepper::state_type&>(z), t_next);
+    if (!detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t_next, result)) break;
   }
   return result;
 }
@@ -173,11 +201,11 @@ integrate_result integrate_times(Stepper& stepper, typename Stepper::state_type&
   integrate_result result;
   if (times_begin == times_end) return result;
   double t = *times_begin;
-  observer(static_cast<const typename Stepper::state_type&>(z), t);
+  if (!detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t, result)) return result;
   for (auto it = ++times_begin; it != times_end; ++it) {
     const double t_next = *it;
     if (!detail::advance(stepper, z, t, t_next - t, options.max_halvings, result, observer)) break;
-    observer(static_cast<const typename Stepper::state_type&>(z), t_next);
+    if (!detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t_next, result)) break;
     t = t_next;
   }
   return result;

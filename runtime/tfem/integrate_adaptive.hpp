@@ -69,7 +69,7 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
   const double h_min = control.h_min > 0.0 ? control.h_min : 1e-12 * std::fabs(t1 - t0);
   if (!(h_min <= control.h_max)) throw std::invalid_argument("integrate_adaptive: h_min exceeds h_max");
   integrate_result result;
-  observer(static_cast<const state_type&>(z), t0);
+  if (!detail::keep_going(observer, static_cast<const state_type&>(z), t0, result)) return result;
   if (!(t1 > t0)) return result;
   double h = std::clamp(h0, h_min, control.h_max);
   double t = t0;
@@ -118,7 +118,7 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
       result.h_max_used = std::isnan(result.h_max_used) ? step : std::fmax(result.h_max_used, step);
     }
     t = last ? t1 : t + step;
-    observer(static_cast<const state_type&>(z), t);
+    if (!detail::keep_going(observer, static_cast<const state_type&>(z), t, result)) return result;
     // The shortened last step says nothing about the step size the solution wants.
     if (!last) h = std::clamp(step * factor, h_min, control.h_max);
   }

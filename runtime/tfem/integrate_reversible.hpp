@@ -72,7 +72,7 @@ integrate_result reversible_steps(Stepper& stepper, typename Stepper::state_type
   static_assert(has_time_scale<scheme>::value,
                 "integrate_reversible needs the model's [step_control] time_scale (docs/model-format.md)");
   integrate_result result;
-  observer(static_cast<const state_type&>(z), t0);
+  if (!detail::keep_going(observer, static_cast<const state_type&>(z), t0, result)) return result;
   auto fail = [&](newton_status why, double t) {
     result.status = why;
     result.t_fail = t;
@@ -103,7 +103,7 @@ integrate_result reversible_steps(Stepper& stepper, typename Stepper::state_type
     t = last ? t1 : t + step;
     if (!step_density_rate<scheme>(stepper.parameters(), z, sigma, G)) return fail(newton_status::bad_step_density, t);
     density.rho = rho_half + 0.5 * density.eps * G;
-    observer(static_cast<const state_type&>(z), t);
+    if (!detail::keep_going(observer, static_cast<const state_type&>(z), t, result)) return result;
   }
   return result;
 }
@@ -137,7 +137,7 @@ integrate_result integrate_reversible(Stepper& stepper, typename Stepper::state_
   if (!std::isfinite(t1)) throw std::invalid_argument("integrate_reversible: t1 must be finite");
   if (!(t1 > t0)) {
     integrate_result none;
-    observer(static_cast<const typename Stepper::state_type&>(z), t0);
+    detail::keep_going(observer, static_cast<const typename Stepper::state_type&>(z), t0, none);
     return none;
   }
   step_density density = detail::initial_density(stepper, z, h0);

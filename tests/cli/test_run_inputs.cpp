@@ -292,4 +292,52 @@ TEST(RunInputs, ReversibleStepControlFollowsTheTimeScale) {
   EXPECT_LE(j["max_abs_dH"].get<double>(), 1e-13);
   EXPECT_EQ(j["T"], 6.283185307179586);
 }
+// [events] end to end: events.csv (event, t, state) from the element polynomial, the counts
+// in summary.json, and a terminal event ending the run on the event itself. The pendulum
+// released at pi/2 passes q = 0 falling at T/4 and reaches its left turning point (p rising
+// through 0) at T/2, T = 4 K(sin(pi/4)) / sqrt(g) = 2.36784...
+TEST(RunInputs, EventsAreLocatedAndATerminalEventEndsTheRun) {
+  const std::string dir = work + "/inputs_events", model = work + "/pendulum_events.toml";
+  std::string text = tfem_test::read_file(src + "/models/pendulum.toml");
+  const std::string from = "lowest_point = \"q\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(),
+               from + "\nturn = { expression = \"p\", direction = \"rising\", terminal = true }");
+  tfem_test::write_file(model, text);
+  const auto r = sh(tfem + " run " + model + " --k 2 --quadrature gauss:2 --h 0.01 --T 10 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("stopped            at t = "), std::string::npos) << r.out;
+  const double T = 2.367841947576237;  // 4 * boost::math::ellint_1(sin(pi/4)) / sqrt(9.81)
+  const auto j = summary(dir);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["events"]["lowest_point"], 1);
+  EXPECT_EQ(j["events"]["turn"], 1);
+  EXPECT_EQ(j["stopped_by_event"], "turn");
+  // cG(2) gauss:2, h = 0.01: the turning point, where p' = -g sin q is largest, to 1e-8.
+  EXPECT_NEAR(j["t_end"].get<double>(), 0.5 * T, 1e-8);
+  EXPECT_EQ(j["steps"], 119);  // the step that holds T/2 = 1.184 is the last one taken
+  // events.csv: header, then one row per event in time order.
+  std::istringstream events(tfem_test::read_file(dir + "/events.csv"));
+  std::string line;
+  std::getline(events, line);
+  EXPECT_EQ(line, "event,t,q,p");
+  std::getline(events, line);
+  EXPECT_EQ(line.substr(0, line.find(',')), "lowest_point");
+  const double t1 = std::stod(line.substr(line.find(',') + 1));
+  EXPECT_NEAR(t1, 0.25 * T, 1e-8);
+  std::getline(events, line);
+  EXPECT_EQ(line.substr(0, line.find(',')), "turn");
+  EXPECT_FALSE(std::getline(events, line));
+  // trajectory.csv ends on the event: its last row is at t_end.
+  std::istringstream trajectory(tfem_test::read_file(dir + "/trajectory.csv"));
+  std::string last;
+  while (std::getline(trajectory, line))
+    if (!line.empty()) last = line;
+  EXPECT_EQ(std::stod(last.substr(0, last.find(','))), j["t_end"].get<double>());
+  // A model without [events] leaves no events.csv behind in the same folder.
+  const auto plain = sh(tfem + " run models/kepler.toml --k 1 --quadrature gauss:1 --h 0.01 --T 0.1 --quiet --out " + dir);
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_FALSE(fs::exists(dir + "/events.csv"));
+}
+
 }  // namespace

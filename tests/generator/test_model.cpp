@@ -216,3 +216,56 @@ TEST(Model, MissingFileIsAnError) {
 }
 
 }  // namespace
+
+// [events]: a bare expression (both directions, not terminal) or a table with expression,
+// direction and terminal; sorted by name like [invariants].
+TEST(Model, EventsReadBareAndTableForms) {
+  const auto m = tfem::gen::read_model_string(
+      replace(good, "[initial]",
+              "[events]\nzero = \"q\"\nstop = { expression = \"p - 1/2\", direction = \"falling\", terminal = true }\n"
+              "up = { expression = \"q*p\", direction = \"rising\" }\n[initial]"),
+      "events.toml");
+  ASSERT_EQ(m.events.size(), 3u);
+  EXPECT_EQ(m.events[0].name, "stop");
+  EXPECT_EQ(m.events[0].text, "p - 1/2");
+  EXPECT_EQ(m.events[0].direction, tfem::gen::event_direction::falling);
+  EXPECT_TRUE(m.events[0].terminal);
+  EXPECT_EQ(m.events[1].name, "up");
+  EXPECT_EQ(m.events[1].direction, tfem::gen::event_direction::rising);
+  EXPECT_FALSE(m.events[1].terminal);
+  EXPECT_EQ(m.events[2].name, "zero");
+  EXPECT_EQ(m.events[2].direction, tfem::gen::event_direction::both);
+  const auto d = tfem::gen::derive(m);
+  ASSERT_EQ(d.events.size(), 3u);
+  EXPECT_EQ(GiNaC::ex_to<GiNaC::numeric>(d.events[2].subs(GiNaC::lst{d.q[0] == 3})).to_double(), 3.0);
+
+  // The header declares what the runtime needs, in the same order.
+  const std::string h =
+      tfem::gen::generate(d.source, 1, tfem::gen::parse_quadrature("gauss:1"), "events.toml",
+                          tfem::gen::form_request::automatic, tfem::gen::emitted_iteration::automatic)
+          .header;
+  for (const char* line : {"static constexpr int n_events = 3;",
+                           "event_names{\"stop\", \"up\", \"zero\"};", "event_directions{-1, +1, 0};",
+                           "event_terminal{true, false, false};", "static void events("})
+    EXPECT_NE(h.find(line), std::string::npos) << line;
+  // Without [events] the header has none of it (the runtime detects their absence).
+  const std::string plain =
+      tfem::gen::generate(tfem::gen::read_model_string(good, "good.toml"), 1, tfem::gen::parse_quadrature("gauss:1"),
+                          "good.toml", tfem::gen::form_request::automatic, tfem::gen::emitted_iteration::automatic)
+          .header;
+  EXPECT_EQ(plain.find("n_events"), std::string::npos);
+}
+
+TEST(Model, EventErrorsNameTheKey) {
+  auto with = [&](const std::string& events) { return replace(good, "[initial]", "[events]\n" + events + "\n[initial]"); };
+  expect_error(with("zero = \"q + w\""), {"[events] zero", "unknown name 'w'"});
+  expect_error(with("zero = { direction = \"rising\" }"), {"[events] zero expression", "missing"});
+  expect_error(with("zero = { expression = \"q\", direction = \"up\" }"),
+               {"[events] zero direction", "'up' is not a direction", "rising"});
+  expect_error(with("zero = { expression = \"q\", terminal = 1 }"), {"[events] zero terminal", "true or false"});
+  expect_error(with("zero = { expression = \"q\", when = 1 }"), {"[events] zero when", "unknown key"});
+  expect_error(with("m = \"q\""), {"[events] m", "declared twice"});
+  expect_error(with("H = \"q\""), {"[events] H", "column"});
+  expect_error(with("zero = \"\""), {"[events] zero"});
+  expect_error("events = 3\n" + good, {"[events]", "expected a table"});
+}

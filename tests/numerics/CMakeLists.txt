@@ -28,7 +28,7 @@ tfem_add_stepper(pleiades_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/model
 add_executable(test_numerics test_convergence.cpp test_natural_form.cpp test_tangent.cpp test_conservation.cpp
                              test_refinement.cpp test_iterations.cpp test_quadruple_pendulum.cpp
                              test_dense_output.cpp test_adaptive.cpp test_reversible.cpp
-                             test_energy_exact.cpp test_pleiades.cpp)
+                             test_energy_exact.cpp test_pleiades.cpp test_events.cpp)
 target_include_directories(test_numerics PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 option(TFEM_ITERATION_TEST_FEW_SCHEMES "Test the iterations on one scheme of each form only (faster to compile)" OFF)
 if(TFEM_ITERATION_TEST_FEW_SCHEMES)

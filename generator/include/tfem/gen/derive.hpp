@@ -33,6 +33,7 @@ struct derived_model {
   ex_matrix d2V;
 
   std::vector<GiNaC::ex> invariants;  // same order as source.invariants
+  std::vector<GiNaC::ex> events;      // the event functions g, same order as source.events
   // [step_control] time_scale sigma and its gradient in z = (q, p); empty if not given.
   GiNaC::ex time_scale;
   ex_vector time_scale_gradient;

@@ -37,6 +37,19 @@ struct scene {
 
 enum class dynamics_form { hamiltonian, natural };
 
+// Which sign changes of an event function g count: rising is g < 0 before and g >= 0
+// after, falling the reverse, both either.
+enum class event_direction { both, rising, falling };
+
+// [events] name = "g" or name = { expression = "g", direction = "...", terminal = ... }:
+// the times where g(q, p) changes sign, located on the element polynomial (43).
+struct event_definition {
+  std::string name;
+  std::string text;  // g, GiNaC parser syntax
+  event_direction direction = event_direction::both;
+  bool terminal = false;  // the run stops at the first such event
+};
+
 struct model {
   std::string file;  // where it came from, for error messages and the banner
   std::string name;
@@ -48,6 +61,7 @@ struct model {
   std::vector<std::vector<std::string>> mass_matrix;  // form == natural, n x n
   std::string potential;                          // form == natural
   std::vector<named_expression> invariants;
+  std::vector<event_definition> events;  // sorted by name
   // [step_control] time_scale: sigma(q, p) > 0, the local time scale of the solution;
   // --step-control reversible takes steps proportional to it. Empty: none given.
   std::string time_scale;
