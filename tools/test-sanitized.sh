@@ -10,6 +10,13 @@
 # TFEM_LU_TEST_FEW_SIZES: tests/runtime/test_fixed_size_lu.cpp checks fixed_size_lu at
 # a subset of its sizes here (every size is its own unrolled template instances, which
 # compile slowly under the sanitizers); the plain build (tools/test.sh) checks them all.
+# Optimisation and debug info: -O1 -g1 instead of RelWithDebInfo's -O2 -g. The sanitizers
+# need line tables only for file:line in their stack traces (-g1 has them; a deliberate
+# heap overflow and signed overflow built with these flags report oob.cpp:4 and oob.cpp:5,
+# inlined frames included), not the types and variables of -g, which are most of the
+# objects' size; ASan asks for -O1 or higher for reasonable speed, and -O1 roughly halves the
+# compile of the GiNaC-, toml11- and Eigen-heavy translation units (docs/ci.md has the
+# measured CPU seconds per translation unit and the command that measured them).
 # Steppers that `tfem run` compiles during the end-to-end tests are compiled with the
 # runner cache's own flags (docs/runner-flags.md; not sanitized); the same runtime and
 # runner code is also compiled into the sanitized test binaries (test_numerics,
@@ -22,7 +29,8 @@ export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 start=$(date +%s)
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" -DTFEM_BUILD_TOOLS=OFF -DTFEM_BUILD_EXAMPLES=ON \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS="$flags" -DTFEM_BUILD_TOOLS=OFF -DTFEM_BUILD_EXAMPLES=ON \
   -DTFEM_LU_TEST_FEW_SIZES=ON -DTFEM_ITERATION_TEST_FEW_SCHEMES=ON \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
 cmake --build build-asan -j"$(nproc)"
