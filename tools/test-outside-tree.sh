@@ -26,7 +26,13 @@ TFEM_CACHE_DIR="$work/cache" "$work/prefix/bin/tfem" run "$work/prefix/share/tfe
 grep -q '"status": "ok"' "$work/run/summary.json"
 
 echo "== 2. tfem's source tree, add_subdirectory"
-cmake -S "$work/app" -B "$work/with-sources" -DCMAKE_BUILD_TYPE=Release -DTFEM_SOURCE_DIR="$src"
+# Built unoptimised, without debug info (build type None: no flags of its own), unlike
+# route 1: what this route proves is that the tree configures, builds the generator and
+# generates and compiles the stepper as a subdirectory from a clean state, which does not
+# depend on the optimisation level, while -O3 was most of this route's minutes (the
+# GiNaC- and toml11-heavy generator sources; docs/ci.md has the measured CPU seconds). The
+# app still runs the generated stepper; -O3 itself is built and tested by tools/test.sh.
+cmake -S "$work/app" -B "$work/with-sources" -DCMAKE_BUILD_TYPE=None -DTFEM_SOURCE_DIR="$src"
 cmake --build "$work/with-sources" "$jobs"
 "$work/with-sources/pendulum_app"
 echo "outside-tree builds: ok"
