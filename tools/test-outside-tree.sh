@@ -29,9 +29,10 @@ echo "== 2. tfem's source tree, add_subdirectory"
 # Built unoptimised, without debug info (build type None: no flags of its own), unlike
 # route 1: what this route proves is that the tree configures, builds the generator and
 # generates and compiles the stepper as a subdirectory from a clean state, which does not
-# depend on the optimisation level, while -O3 was most of this route's minutes (the
-# GiNaC- and toml11-heavy generator sources; docs/ci.md has the measured CPU seconds). The
-# app still runs the generated stepper; -O3 itself is built and tested by tools/test.sh.
+# depend on the optimisation level, while -O3 cost a third of the route's CPU time (223 ->
+# 150 s for the whole route, mostly the GiNaC- and toml11-heavy generator sources;
+# docs/ci.md). The app still runs the generated stepper; -O3 is built and tested by
+# tools/test.sh.
 cmake -S "$work/app" -B "$work/with-sources" -DCMAKE_BUILD_TYPE=None -DTFEM_SOURCE_DIR="$src"
 cmake --build "$work/with-sources" "$jobs"
 "$work/with-sources/pendulum_app"

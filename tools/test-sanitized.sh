@@ -11,12 +11,11 @@
 # a subset of its sizes here (every size is its own unrolled template instances, which
 # compile slowly under the sanitizers); the plain build (tools/test.sh) checks them all.
 # Optimisation and debug info: -O1 -g1 instead of RelWithDebInfo's -O2 -g. The sanitizers
-# need line tables only for file:line in their stack traces (-g1 has them; a deliberate
-# heap overflow and signed overflow built with these flags report oob.cpp:4 and oob.cpp:5,
-# inlined frames included), not the types and variables of -g, which are most of the
-# objects' size; ASan asks for -O1 or higher for reasonable speed, and -O1 roughly halves the
-# compile of the GiNaC-, toml11- and Eigen-heavy translation units (docs/ci.md has the
-# measured CPU seconds per translation unit and the command that measured them).
+# need line tables only, for file:line in their stack traces (-g1 has them: a deliberate
+# heap overflow and signed overflow built with these flags report file:line, inlined
+# frames included), not the types and variables of -g; ASan asks for -O1 or higher for
+# reasonable speed. Per translation unit this takes 0.5-0.7 of the CPU time of -O2 -g
+# (docs/ci.md has the measured CPU seconds and the command that measured them).
 # Steppers that `tfem run` compiles during the end-to-end tests are compiled with the
 # runner cache's own flags (docs/runner-flags.md; not sanitized); the same runtime and
 # runner code is also compiled into the sanitized test binaries (test_numerics,
