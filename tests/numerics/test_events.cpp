@@ -28,19 +28,29 @@ double exact_period() {
   return 4.0 * boost::math::ellint_1(k) / omega;
 }
 
-// The pendulum's events over [0, t1] with steps h (integrate_const).
-std::vector<hit_type> pendulum_events(double h, double t1) {
+// The pendulum's events over one integrate loop: loop(stepper, z, observer) runs it.
+template <class Loop>
+std::vector<hit_type> pendulum_events(Loop&& loop, tfem::integrate_result& result) {
   stepper_type stepper;
   stepper_type::state_type z;
   pendulum::initial_state(stepper.parameters(), z.data());
   tfem::event_detector<pendulum> events(stepper.parameters());
   std::vector<hit_type> hits;
   auto on_hit = [&](const hit_type& hit) { hits.push_back(hit); };
-  const auto result = tfem::integrate_const(stepper, z, 0.0, t1, h,
-                                            tfem::observe_events(events, stepper, on_hit, [](const auto&, double) {}));
+  result = loop(stepper, z, tfem::observe_events(events, stepper, on_hit, [](const auto&, double) {}));
   EXPECT_TRUE(result.ok()) << result.message();
   EXPECT_FALSE(result.stopped);
   return hits;
+}
+
+// Over [0, t1] with steps h (integrate_const).
+std::vector<hit_type> pendulum_events(double h, double t1) {
+  tfem::integrate_result result;
+  return pendulum_events(
+      [&](stepper_type& s, stepper_type::state_type& z, auto observer) {
+        return tfem::integrate_const(s, z, 0.0, t1, h, observer);
+      },
+      result);
 }
 
 // cG(3) gauss:3, h = 0.01: between the nodes the element polynomial is O(h^4) accurate, but
@@ -72,14 +82,12 @@ TEST(Events, PendulumPeriodFromTheLowestPointCrossings) {
 // of the exact times (measured 7e-15: the controller takes 12 000 steps, far below h = 0.01).
 TEST(Events, AdaptiveStepsFindTheSameCrossings) {
   const double T = exact_period();
-  stepper_type stepper;
-  stepper_type::state_type z;
-  pendulum::initial_state(stepper.parameters(), z.data());
-  tfem::event_detector<pendulum> events(stepper.parameters());
-  std::vector<hit_type> hits;
-  auto on_hit = [&](const hit_type& hit) { hits.push_back(hit); };
-  const auto result = tfem::integrate_adaptive(stepper, z, 0.0, 2.1 * T, 0.01, {1e-12, 1e-12},
-                                               tfem::observe_events(events, stepper, on_hit, [](const auto&, double) {}));
+  tfem::integrate_result result;
+  const auto hits = pendulum_events(
+      [&](stepper_type& s, stepper_type::state_type& z, auto observer) {
+        return tfem::integrate_adaptive(s, z, 0.0, 2.1 * T, 0.01, {1e-12, 1e-12}, observer);
+      },
+      result);
   ASSERT_TRUE(result.ok()) << result.message();
   ASSERT_EQ(hits.size(), 4u);
   double worst = 0.0;
