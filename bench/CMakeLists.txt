@@ -79,6 +79,16 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
   tfem_add_stepper(wp_pleiades_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K 1 QUADRATURE discrete-gradient)
   list(APPEND wp_steppers wp_pleiades_k1_discrete_gradient)
 
+  # `--only energy-exact`: discrete-gradient for k = 2..6 (k = 1 and `exact` are above), the
+  # fixed point only (the correction's one iteration: no Hessian or tangent to compile).
+  foreach(model pendulum double_pendulum)
+    foreach(k 2 3 4 5 6)
+      tfem_add_stepper(wp_${model}_k${k}_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k}
+                       QUADRATURE discrete-gradient ITERATION fixed-point)
+      list(APPEND wp_steppers wp_${model}_k${k}_discrete_gradient)
+    endforeach()
+  endforeach()
+
   # `exact` needs a separable H = T(p) + V(q): the pendulum only.
   tfem_add_stepper(wp_pendulum_k1_exact MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE exact)
   list(APPEND wp_steppers wp_pendulum_k1_exact)
@@ -97,7 +107,7 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
 
   add_executable(tfem_bench
     main.cpp sweeps.cpp timing.cpp reference.cpp
-    tfem_pendulum.cpp tfem_double_pendulum.cpp tfem_kepler.cpp tfem_solar_system.cpp tfem_adaptive.cpp
+    tfem_pendulum.cpp tfem_double_pendulum.cpp tfem_kepler.cpp tfem_solar_system.cpp tfem_adaptive.cpp tfem_energy_exact.cpp
     peers_odeint.cpp peers_cvode.cpp
     handwritten_compare.cpp fixed_point_compare.cpp
     scaling.cpp scaling_models.cpp

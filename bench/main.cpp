@@ -25,7 +25,8 @@ using namespace bench;
 
 int usage() {
   std::fprintf(stderr,
-               "usage: tfem bench [--quick] [--out DIR] [--only work-precision|adaptive|handwritten|fixed-point|scaling]\n"
+               "usage: tfem bench [--quick] [--out DIR]\n"
+               "                  [--only work-precision|adaptive|energy-exact|handwritten|fixed-point|scaling]\n"
                "                  [--form F]\n"
                "                  [--problem NAME]...\n"
                "  --quick  fewer settings and one timing repetition (a few minutes at most);\n"
@@ -33,12 +34,15 @@ int usage() {
                "  --out    output directory (default tfem-out/bench)\n"
                "  --only   one part: work-precision, adaptive (extreme cases with step size control, tfem\n"
                "           against odeint's dopri5 and rkf78: adaptive.md, adaptive_work_precision.csv),\n"
+               "           energy-exact (tfem's energy-exact schemes against the peers on the\n"
+               "           pendulum and the double pendulum: energy_exact.md, energy_exact_work_precision.csv),\n"
                "           handwritten, fixed-point (generated vs hand-written\n"
                "           fixed-point Gauss), scaling (cost against system size; not part of the default run)\n"
                "  --form   scaling only: auto (default), full or eliminated, passed to tfem gen\n"
                "  --problem  work-precision or adaptive only on this test case (repeatable): pendulum_T8,\n"
                "           double_pendulum_T1.5, double_pendulum_T15, kepler_e0.6_T20pi, solar_system_T1e5;\n"
-               "           adaptive: kepler_e0.99_T200pi, pleiades_T3\n");
+               "           adaptive: kepler_e0.99_T200pi, pleiades_T3;\n"
+               "           energy-exact: energy_exact_pendulum_T8, energy_exact_double_pendulum_T1.5\n");
   return 2;
 }
 
@@ -50,12 +54,16 @@ std::vector<task> tasks_for(const test_case& c, const sweep_options& opt) {
     add_odeint_tasks(c, opt, tasks);
     return tasks;
   }
-  switch (c.kind) {
-    case problem_kind::pendulum: add_tfem_pendulum_tasks(c, opt, tasks); break;
-    case problem_kind::double_pendulum: add_tfem_double_pendulum_tasks(c, opt, tasks); break;
-    case problem_kind::kepler: add_tfem_kepler_tasks(c, opt, tasks); break;
-    case problem_kind::solar_system: add_tfem_solar_system_tasks(c, opt, tasks); break;
-    case problem_kind::pleiades: break;  // only in the adaptive group
+  if (c.energy_exact) {
+    add_tfem_energy_exact_tasks(c, opt, tasks);
+  } else {
+    switch (c.kind) {
+      case problem_kind::pendulum: add_tfem_pendulum_tasks(c, opt, tasks); break;
+      case problem_kind::double_pendulum: add_tfem_double_pendulum_tasks(c, opt, tasks); break;
+      case problem_kind::kepler: add_tfem_kepler_tasks(c, opt, tasks); break;
+      case problem_kind::solar_system: add_tfem_solar_system_tasks(c, opt, tasks); break;
+      case problem_kind::pleiades: break;  // only in the adaptive group
+    }
   }
   add_odeint_tasks(c, opt, tasks);
   add_cvode_tasks(c, opt, tasks);
@@ -160,8 +168,8 @@ int main(int argc, char** argv) {
       problems.push_back(argv[++i]);
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
-      if (only != "work-precision" && only != "adaptive" && only != "handwritten" && only != "fixed-point" &&
-          only != "scaling")
+      if (only != "work-precision" && only != "adaptive" && only != "energy-exact" && only != "handwritten" &&
+          only != "fixed-point" && only != "scaling")
         return usage();
     } else {
       return usage();
@@ -191,10 +199,17 @@ int main(int argc, char** argv) {
   test_case pleiades_t3{"pleiades_T3", problem_kind::pleiades, 3.0};
   pleiades_t3.adaptive = true;
   const std::vector<test_case> adaptive_cases = {kepler_099, pleiades_t3};
+  // The energy-exact group: the work-precision group's pendulum and short double pendulum
+  // (the same references), under their own names so that their plots do not overwrite those.
+  test_case ee_pendulum{"energy_exact_pendulum_T8", problem_kind::pendulum, 8.0};
+  test_case ee_double_pendulum{"energy_exact_double_pendulum_T1.5", problem_kind::double_pendulum, 1.5};
+  ee_pendulum.energy_exact = ee_double_pendulum.energy_exact = true;
+  const std::vector<test_case> energy_exact_cases = {ee_pendulum, ee_double_pendulum};
   for (const auto& name : problems) {
     bool known = false;
     for (const auto& c : cases) known = known || c.name == name;
     for (const auto& c : adaptive_cases) known = known || c.name == name;
+    for (const auto& c : energy_exact_cases) known = known || c.name == name;
     if (!known) return usage();
   }
   auto selected = [&](const test_case& c) {
@@ -215,6 +230,15 @@ int main(int argc, char** argv) {
     for (const auto& c : adaptive_cases)
       if (selected(c)) run_case(c, opt, dir, "adaptive_work_precision.csv", adaptive_records, adaptive_refs);
     if (!adaptive_refs.empty()) write_adaptive_summary(adaptive_records, adaptive_refs, dir + "/adaptive.md");
+  }
+
+  // Its own files too (energy_exact.md, energy_exact_work_precision.csv).
+  if (only.empty() || only == "energy-exact") {
+    std::vector<record> ee_records;
+    std::vector<reference_note> ee_refs;
+    for (const auto& c : energy_exact_cases)
+      if (selected(c)) run_case(c, opt, dir, "energy_exact_work_precision.csv", ee_records, ee_refs);
+    if (!ee_refs.empty()) write_energy_exact_summary(ee_records, ee_refs, dir + "/energy_exact.md");
   }
 
   std::vector<handwritten_row> hand;

@@ -31,4 +31,10 @@ void write_summary(const std::vector<record>& records, const std::vector<referen
 void write_adaptive_summary(const std::vector<record>& records, const std::vector<reference_note>& refs,
                             const std::string& path);
 
+// energy_exact.md: the energy-exact group, the time each problem takes to reach final
+// errors 1e-7, 1e-10, 1e-12 with an energy-exact scheme against the best peer, and each
+// scheme's energy error.
+void write_energy_exact_summary(const std::vector<record>& records, const std::vector<reference_note>& refs,
+                                const std::string& path);
+
 }  // namespace bench

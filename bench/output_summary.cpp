@@ -190,3 +190,60 @@ void write_adaptive_summary(const std::vector<record>& records, const std::vecto
 }
 
 }  // namespace bench
+
+namespace bench {
+
+void write_energy_exact_summary(const std::vector<record>& records, const std::vector<reference_note>& refs,
+                                const std::string& path) {
+  std::ofstream md(path);
+  md << "# tfem energy-exact work-precision summary\n\n"
+     << "Written by `tfem bench --only energy-exact --out DIR` (bench/main.cpp, bench/tfem_energy_exact.cpp,\n"
+     << "bench/peers_odeint.cpp, bench/peers_cvode.cpp). tfem's energy-exact schemes only: cG(1) `discrete-gradient` (the rule (47))\n"
+     << "and, on the pendulum, cG(1) `exact` (the divided differences (26)); cG(k) `discrete-gradient` for\n"
+     << "k = 2..6 (k-point Gauss with the scalar energy correction, fixed-point iteration;\n"
+     << "docs/energy-exact.md). The peers, which do not conserve H, are those of the work-precision group:\n"
+     << "Boost.Odeint (rk4, dopri5, rkf78; symplectic sb3a on the pendulum) and CVODE (Adams, BDF).\n"
+     << "Fixed steps h = T / n for tfem, as in the work-precision group; final-state error:\n"
+     << "max norm over (q, p) against the quad-precision reference; CPU time per run: best of several\n"
+     << "repetitions, each >= 0.2 s; times to reach a target error interpolated log-log on each method's\n"
+     << "curve. Raw data: energy_exact_work_precision.csv; figures: <problem>.png.\n\n";
+  for (const auto& note : refs) {
+    const std::string& problem = note.problem;
+    std::map<std::string, std::vector<const record*>> curves;
+    std::map<std::string, bool> is_tfem;
+    for (const auto& r : records)
+      if (r.problem == problem) curves[r.method].push_back(&r), is_tfem[r.method] = r.is_tfem;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "Reference: rkf78 in cpp_bin_float_quad, tol %.0e, %ld steps; refinement gap (tol x 1000) %.1e.",
+                  note.ref.tolerance, note.ref.steps, note.ref.refinement_gap);
+    md << "## " << problem << "\n\n" << line << "\n\n";
+    write_target_table(md, curves, is_tfem);
+    // Per method: the cheapest run at final error <= 1e-10 (the target's accuracy), and the
+    // largest energy error over all its runs (for tfem: whether it is energy-exact at every h).
+    md << "\nPer method, the cheapest run with final error <= 1e-10 (else, marked *, the most accurate run), and\n"
+       << "the largest max |H_n - H_0| over all of the method's runs:\n\n"
+       << "| method | setting | steps | final error | max \\|H_n - H_0\\| | cpu | max \\|H_n - H_0\\|, all runs |\n"
+       << "| --- | --- | --- | --- | --- | --- | --- |\n";
+    for (const auto& [method, curve] : curves) {
+      const record* pick = nullptr;
+      double worst_energy = 0.0;
+      for (const record* r : curve) {
+        worst_energy = std::fmax(worst_energy, r->energy_error);
+        if (r->error <= 1e-10 && (!pick || r->cpu_seconds < pick->cpu_seconds)) pick = r;
+      }
+      const bool reached = pick != nullptr;
+      if (!pick)
+        for (const record* r : curve)
+          if (!pick || r->error < pick->error) pick = r;
+      if (!pick) continue;
+      std::snprintf(line, sizeof line, "| %s | %s%s | %ld | %.1e | %.1e | %.3g s | %.1e |\n", method.c_str(),
+                    pick->setting.c_str(), reached ? "" : " *", pick->steps, pick->error, pick->energy_error,
+                    pick->cpu_seconds, worst_energy);
+      md << line;
+    }
+    md << "\n";
+  }
+}
+
+}  // namespace bench

@@ -28,6 +28,9 @@ struct test_case {
   // The group of extreme cases for step size control (`--only adaptive`): tfem runs with
   // integrate_adaptive over a tolerance sweep, the peers are odeint's controlled steppers.
   bool adaptive = false;
+  // The energy-exact group (`--only energy-exact`): only tfem's schemes that keep H to
+  // round-off, against the odeint peers.
+  bool energy_exact = false;
 };
 
 // What one integration produced; energy_error is only filled when asked for (it costs an

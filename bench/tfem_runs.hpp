@@ -130,5 +130,7 @@ void add_tfem_kepler_tasks(const test_case& c, const sweep_options& opt, std::ve
 void add_tfem_solar_system_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
 void add_tfem_adaptive_kepler_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
 void add_tfem_adaptive_pleiades_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
+// The energy-exact group: pendulum and double pendulum (tfem_energy_exact.cpp).
+void add_tfem_energy_exact_tasks(const test_case& c, const sweep_options& opt, std::vector<task>& out);
 
 }  // namespace bench

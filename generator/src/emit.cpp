@@ -133,7 +133,15 @@ std::string header_writer::write() {
   return out_.str();
 }
 
-int header_writer::n_unknowns() const { return s_.k * (eliminated() ? n_ : 2 * n_); }
+int header_writer::n_unknowns() const {
+  return stage_count() * (eliminated() ? n_ : 2 * n_);
+}
+
+// Unknowns per state component: k nodal increments, or one stage increment per node of the
+// rule in the stage form (more than k only for discrete-gradient:N with N > k).
+int header_writer::stage_count() const {
+  return plan_.stage_unknowns && !eliminated() ? static_cast<int>(s_.rule.nodes.size()) : s_.k;
+}
 
 // The runtime's form templates this header delegates to, and the standard headers.
 void header_writer::includes() {
@@ -159,6 +167,12 @@ void header_writer::banner() {
   if (eliminated())
     out_ << "// Eliminated form (Tables II-IV generalised to any k and n): Newton on the nodal\n"
          << "// increments of q only; the momenta follow from the update formulas.\n";
+  else if (plan_.stage_unknowns && stage_count() != plan_.k)
+    out_ << "// Full z = (q, p) system of Table V generalised to any k: residual (41) in the " << stage_count()
+         << " stage\n"
+         << "// increments Y_l = z(xi_l) - z_1 of a rule with more nodes than k: the Runge-Kutta form of\n"
+         << "// (41) with a = N^T A^-1 W of rank k (a Hamiltonian boundary value method, HBVM(k, "
+         << stage_count() << ")).\n";
   else if (plan_.stage_unknowns)
     out_ << "// Full z = (q, p) system of Table V generalised to any k: residual (41) in the stage\n"
          << "// increments Y_l = z(xi_l) - z_1 (a rule with k nodes: the Runge-Kutta form (A.1)-(A.3))\n"
@@ -193,7 +207,8 @@ void header_writer::sizes() {
   out_ << "  static constexpr int ndof = " << n_ << ";\n"
        << "  static constexpr int n_state = " << 2 * n_ << ";\n"
        << "  static constexpr int k = " << s_.k << ";\n"
-       << "  static constexpr int n_unknowns = k * " << (eliminated() ? "ndof" : "n_state") << ";\n";
+       << "  static constexpr int n_unknowns = " << (stage_count() == s_.k ? "k" : std::to_string(stage_count()))
+       << " * " << (eliminated() ? "ndof" : "n_state") << ";\n";
   if (!rule_based() && !eliminated())
     out_ << "  // residual<long double> exists: the runtime refines the converged step with it (cg_stepper).\n"
          << "  static constexpr bool extended_refinement = true;\n";
@@ -313,13 +328,29 @@ void header_writer::tables() {
     GiNaC::matrix NT(nq, k);
     for (std::size_t l = 0; l < nq; ++l)
       for (int J = 0; J < k; ++J) NT(l, J) = s_.N[J][l];
-    const GiNaC::matrix D = NT.inverse();
+    // With more nodes than k, D is the left inverse of N^T weighted by the rule,
+    // (N w N^T)^-1 N w: exact on stage values of a polynomial of degree k (which every
+    // Phi(Y) is), and sum_l D_kl a_lm = w_m, so the end increment is h sum_m w_m Jmat G_m.
+    GiNaC::matrix D;
+    if (nq == static_cast<std::size_t>(k)) {
+      D = NT.inverse();
+    } else {
+      GiNaC::matrix NW(k, nq);
+      for (int J = 0; J < k; ++J)
+        for (std::size_t l = 0; l < nq; ++l) NW(J, l) = s_.N[J][l] * s_.rule.weights[l];
+      D = NW.mul(NT).inverse().mul(NW);
+    }
     std::vector<std::vector<ex>> Drows(k, std::vector<ex>(nq));
     for (int J = 0; J < k; ++J)
-      for (std::size_t l = 0; l < nq; ++l) Drows[J][l] = D(J, l);
-    out_ << "  // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),\n"
-         << "  // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments\n"
-         << "  // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.\n";
+      for (std::size_t l = 0; l < nq; ++l) Drows[J][l] = D(J, l).expand();
+    if (nq == static_cast<std::size_t>(k))
+      out_ << "  // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),\n"
+           << "  // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments\n"
+           << "  // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = N^-T.\n";
+    else
+      out_ << "  // Runge-Kutta form of (41) for a rule with n_quad > k nodes: with a = N^T A^-1 W (rank k),\n"
+           << "  // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments\n"
+           << "  // Y_l = z(xi_l) - z_1 = sum_J N_Jl d_J, and d_J = sum_l D_Jl Y_l with D = (N w N^T)^-1 N w.\n";
     table("a", "[n_quad][n_quad]", t.a);
     if (with_hessian()) stage_eigen_tables(t);
     table("D", "[k][n_quad]", Drows);

@@ -85,6 +85,7 @@ class header_writer {
     return true;
   }
   int n_unknowns() const;
+  int stage_count() const;
   // The tangent is assembled by loops (runtime/tfem/forms) instead of one assignment per entry.
   bool loop_tangent() const { return n_unknowns() > o_.max_unrolled_unknowns; }
 

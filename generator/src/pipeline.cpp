@@ -12,6 +12,17 @@ void check_scheme_request(int k, const quadrature_spec& q) {
   if (q.kind == quadrature_kind::gauss && q.points > max_gauss_points)
     throw std::invalid_argument("--quadrature: at most " + std::to_string(max_gauss_points) + " Gauss points (got " +
                                 std::to_string(q.points) + ")");
+  if (q.kind == quadrature_kind::discrete_gradient && q.points != 0) {
+    if (q.points > max_gauss_points)
+      throw std::invalid_argument("--quadrature: at most " + std::to_string(max_gauss_points) + " Gauss points (got " +
+                                  std::to_string(q.points) + ")");
+    // Fewer than k points would not determine the k nodal increments (the rule must
+    // integrate the degree 2k - 2 products of the test space for the energy balance).
+    if (q.points < k)
+      throw std::invalid_argument("--quadrature: '" + q.name() + "' needs at least k = " + std::to_string(k) +
+                                  " Gauss points (got " + std::to_string(q.points) + "): fewer do not determine the element's k nodal "
+                                  "increments");
+  }
 }
 
 generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
@@ -22,9 +33,10 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
   g.plan = plan_scheme(g.model, k, q, form);
   if (g.plan.energy_correction &&
       (iteration == emitted_iteration::newton || iteration == emitted_iteration::simplified_newton))
-    throw std::invalid_argument("--iteration " + iteration_name(iteration) +
-                                ": 'discrete-gradient' with k > 1 solves its energy correction inside the "
-                                "fixed-point iteration only; use --iteration fixed-point or auto");
+    throw std::invalid_argument("--iteration " + iteration_name(iteration) + ": '" + q.name() + "' with " +
+                                (k > 1 ? std::string("k > 1") : "more than one point") +
+                                " solves its energy correction inside the fixed-point iteration only; use "
+                                "--iteration fixed-point or auto");
   // (26) and (47) use no tables of a rule; the element tables are those of k = 1.
   const quadrature_rule rule = g.plan.integrals == integral_kind::quadrature_rule
                                    ? g.plan.rule

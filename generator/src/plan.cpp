@@ -82,17 +82,24 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
       }
       break;
     }
-    case quadrature_kind::discrete_gradient:
-      if (k == 1) {
+    case quadrature_kind::discrete_gradient: {
+      // N Gauss points, N >= k (check_scheme_request); the default is k. k = 1 with one
+      // point is the rule (47) itself (its exact form, not a correction of the midpoint rule).
+      const int N = q.points == 0 ? k : q.points;
+      if (k == 1 && N == 1) {
         p.integrals = integral_kind::discrete_gradient;
         p.explanation = "discrete-gradient: the nonstandard rule (47)";
       } else {
-        p.rule = gauss_legendre(k);
+        p.rule = gauss_legendre(N);
         p.energy_correction = true;
-        p.explanation = "discrete-gradient: " + std::to_string(k) +
-                        "-point Gauss collocation with the scalar energy correction of the stage gradients";
+        p.explanation = "discrete-gradient: " + std::to_string(N) + "-point Gauss" +
+                        (N == k ? " collocation" : " (cG(" + std::to_string(k) + ") with " + std::to_string(N) +
+                                                       " points: HBVM(" + std::to_string(k) + ", " +
+                                                       std::to_string(N) + "))") +
+                        " with the scalar energy correction of the stage gradients";
       }
       break;
+    }
   }
   const bool eliminable = constant_mass_matrix(m) && p.integrals == integral_kind::quadrature_rule &&
                           p.rule.degree() >= 2 * k - 1 && !p.energy_correction;
@@ -102,8 +109,10 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
         "degree 2k - 1 exactly");
   p.form = (form == form_request::full || !eliminable) ? system_form::full : system_form::eliminated;
   p.form_forced = form != form_request::automatic;
+  // The energy correction lives in the stage form (energy_correction.hpp); with N > k points
+  // that form has N stages, a = N^T A^-1 W of rank k (the Runge-Kutta form of HBVM(k, N)).
   p.stage_unknowns = p.form == system_form::full && p.integrals == integral_kind::quadrature_rule &&
-                     p.rule.nodes.size() == static_cast<std::size_t>(k);
+                     (p.rule.nodes.size() == static_cast<std::size_t>(k) || p.energy_correction);
   return p;
 }
 

@@ -17,7 +17,8 @@ std::string quadrature_spec::name() const {
     case quadrature_kind::midpoint: return "midpoint";
     case quadrature_kind::trapezoidal: return "trapezoidal";
     case quadrature_kind::exact: return "exact";
-    case quadrature_kind::discrete_gradient: return "discrete-gradient";
+    case quadrature_kind::discrete_gradient:
+      return points == 0 ? "discrete-gradient" : "discrete-gradient:" + std::to_string(points);
   }
   return "?";
 }
@@ -31,12 +32,25 @@ std::string quadrature_spec::identifier() const {
 
 quadrature_spec parse_quadrature(const std::string& text) {
   const std::string accepted =
-      "expected gauss:N (N = 1.." + std::to_string(max_gauss_points) + "), midpoint, trapezoidal, exact or discrete-gradient";
+      "expected gauss:N (N = 1.." + std::to_string(max_gauss_points) + "), midpoint, trapezoidal, exact, discrete-gradient or discrete-gradient:N";
   quadrature_spec s;
   if (text == "midpoint") s.kind = quadrature_kind::midpoint;
   else if (text == "trapezoidal") s.kind = quadrature_kind::trapezoidal;
   else if (text == "exact") s.kind = quadrature_kind::exact;
-  else if (text == "discrete-gradient") s.kind = quadrature_kind::discrete_gradient;
+  else if (text == "discrete-gradient") {
+    s.kind = quadrature_kind::discrete_gradient;
+    s.points = 0;  // k points, k known only with the scheme (plan_scheme)
+  } else if (text.rfind("discrete-gradient:", 0) == 0) {
+    const std::string n = text.substr(18);
+    const std::string why = "'" + text + "': the number of Gauss points of discrete-gradient:N must be a whole number from k to " +
+                            std::to_string(max_gauss_points);
+    if (n.empty() || n.size() > 4 || n.find_first_not_of("0123456789") != std::string::npos)
+      throw std::invalid_argument(why);
+    s.kind = quadrature_kind::discrete_gradient;
+    s.points = std::stoi(n);
+    if (s.points < 1) throw std::invalid_argument(why);
+    // N < k and N > max_gauss_points: check_scheme_request (pipeline.cpp), which knows k.
+  }
   else if (text.rfind("gauss:", 0) == 0) {
     const std::string n = text.substr(6);
     if (n.empty() || n.size() > 4 || n.find_first_not_of("0123456789") != std::string::npos)

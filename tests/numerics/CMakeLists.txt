@@ -21,6 +21,19 @@ foreach(case pendulum:2 pendulum:3 pendulum:4 kepler:2 double_pendulum:2 solar_s
   tfem_add_stepper(dg_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE discrete-gradient)
   list(APPEND dg_steppers dg_${model}_k${k})
 endforeach()
+# The slopes for k = 5, 6 and discrete-gradient:N with N = k + 1 on the pendulum: fixed-point
+# headers only (the only iteration the correction has), which have no Hessian or tangent to
+# compile.
+foreach(case 5:discrete-gradient 6:discrete-gradient 1:discrete-gradient:2 2:discrete-gradient:3)
+  string(REPLACE ":" ";" parts "${case}")
+  list(GET parts 0 k)
+  list(SUBLIST parts 1 -1 rule)
+  string(REPLACE ";" ":" rule "${rule}")
+  string(REGEX REPLACE "[:-]" "_" rule_id "${rule}")
+  tfem_add_stepper(dg_pendulum_k${k}_${rule_id} MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K ${k} QUADRATURE ${rule}
+                   ITERATION fixed-point)
+  list(APPEND dg_steppers dg_pendulum_k${k}_${rule_id})
+endforeach()
 # The Pleiades problem with step size control (test_pleiades.cpp).
 tfem_add_stepper(pleiades_k4_gauss_4 MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K 4 QUADRATURE gauss:4)
 tfem_add_stepper(pleiades_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K 1 QUADRATURE discrete-gradient)

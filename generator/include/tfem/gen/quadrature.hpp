@@ -18,12 +18,12 @@ enum class quadrature_kind { gauss, midpoint, trapezoidal, exact, discrete_gradi
 
 struct quadrature_spec {
   quadrature_kind kind = quadrature_kind::gauss;
-  int points = 1;  // for gauss
+  int points = 1;  // for gauss; for discrete_gradient N of discrete-gradient:N, 0 for the default k
   std::string name() const;            // canonical name: "gauss:3", "midpoint", ...
   std::string identifier() const;      // for C++ names: "gauss_3", "midpoint", ...
 };
 
-// Parses "gauss:N", "midpoint", "trapezoidal", "exact", "discrete-gradient".
+// Parses "gauss:N", "midpoint", "trapezoidal", "exact", "discrete-gradient", "discrete-gradient:N".
 // Throws std::invalid_argument with a message naming the accepted forms.
 quadrature_spec parse_quadrature(const std::string& text);
 
