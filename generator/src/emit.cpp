@@ -342,7 +342,7 @@ void header_writer::tables() {
     }
     std::vector<std::vector<ex>> Drows(k, std::vector<ex>(nq));
     for (int J = 0; J < k; ++J)
-      for (std::size_t l = 0; l < nq; ++l) Drows[J][l] = D(J, l).expand();
+      for (std::size_t l = 0; l < nq; ++l) Drows[J][l] = nq == static_cast<std::size_t>(k) ? D(J, l) : D(J, l).expand();
     if (nq == static_cast<std::size_t>(k))
       out_ << "  // Runge-Kutta form of (41) for a rule with k nodes: with a = N^T A^-1 W ((A.1)-(A.3)),\n"
            << "  // (41) reads Y_l = h sum_m a_lm Jmat grad H(z_1 + Y_m) in the stage increments\n"
