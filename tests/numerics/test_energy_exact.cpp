@@ -79,13 +79,12 @@ TEST(EnergyExact, EndPointOrderIs2k) {
 
 // k = 1 (the rule (47)) and k = 5, 6: with them every k = 1..6. For k = 5, 6 the steps run
 // from the largest at which the sweeps still bring H to round-off (h = 0.25; at 0.32 they
-// stall at 1e-11 .. 1e-10) down to the plateau, which is 1e-15 .. 5e-15 here (k = 6, h <= 0.093),
-// so errors above 1e-13 count. Measured: 10.58 (k = 5, 10 points) and 11.52 (k = 6, 7 points),
-// not within 0.2 of 2k: the range is still pre-asymptotic. For k = 6 the local slopes rise
-// towards 12 as h falls (11.2, 11.4, 11.6, 11.6 over h = 0.32 .. 0.13 at T = 80) until the
-// plateau; for k = 5 the h^10 term's constant is small (a tenth of gauss:5's) and the error
-// changes sign near h = 0.13, so the local slopes swing from 15 above it to 7.5 .. 9 below.
-// Asserted: within 0.8 of 2k, which still catches an order lost (2k - 2).
+// stall at 5e-11 .. 2e-10, docs/energy-exact.md) down to the plateau, which is 1e-15 .. 1e-14 here (k = 6,
+// h <= 0.1), so errors above 1e-13 count. Measured: 10.59 (k = 5, h = 0.25 .. 0.089) and
+// 11.46 (k = 6, h = 0.25 .. 0.125), not within 0.2 of 2k: over this range the error is not
+// yet a clean power of h (k = 5: larger at h = 0.222 than at 0.25), and below it the
+// plateau comes first.
+// Asserted: within 0.8 of 2k, which still catches a lost order (2k - 2).
 TEST(EnergyExact, EndPointOrderIs2kForK1K5K6) {
   EXPECT_NEAR(slope<pendulum1>({0.1, 0.05, 0.02, 0.01, 0.005}), 2.0, 0.2);
   std::vector<double> hs;
