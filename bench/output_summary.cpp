@@ -206,23 +206,45 @@ void write_energy_exact_summary(const std::vector<record>& records, const std::v
      << "Fixed steps h = T / n for tfem, as in the work-precision group; final-state error:\n"
      << "max norm over (q, p) against the quad-precision reference; CPU time per run: best of several\n"
      << "repetitions, each >= 0.2 s; times to reach a target error interpolated log-log on each method's\n"
-     << "curve. Raw data: energy_exact_work_precision.csv; figures: <problem>.png.\n\n";
+     << "curve. A tfem run is on its curve only if its max |H_n - H_0| <= 1e-13 max(1, |H_0|); the\n"
+     << "others (the largest steps, where the fixed point stalls above round-off) are listed. Raw data:\n"
+     << "energy_exact_work_precision.csv (every run); figures: <problem>.png (every run).\n\n";
   for (const auto& note : refs) {
     const std::string& problem = note.problem;
+    // A tfem run counts as energy-exact if its max |H_n - H_0| <= 1e-13 max(1, |H_0|); |H_0| < 1 on
+    // both problems (pendulum -6.0e-16, double pendulum -1.8e-15), so the bound is 1e-13. Runs above
+    // it (the largest steps, where the sweeps stall above round-off) are left off the curves.
+    constexpr double energy_bound = 1e-13;
     std::map<std::string, std::vector<const record*>> curves;
     std::map<std::string, bool> is_tfem;
-    for (const auto& r : records)
-      if (r.problem == problem) curves[r.method].push_back(&r), is_tfem[r.method] = r.is_tfem;
+    std::vector<const record*> left_out;
+    for (const auto& r : records) {
+      if (r.problem != problem) continue;
+      if (r.is_tfem && !(r.energy_error <= energy_bound)) {
+        left_out.push_back(&r);
+        continue;
+      }
+      curves[r.method].push_back(&r), is_tfem[r.method] = r.is_tfem;
+    }
     char line[512];
     std::snprintf(line, sizeof line,
                   "Reference: rkf78 in cpp_bin_float_quad, tol %.0e, %ld steps; refinement gap (tol x 1000) %.1e.",
                   note.ref.tolerance, note.ref.steps, note.ref.refinement_gap);
     md << "## " << problem << "\n\n" << line << "\n\n";
+    if (!left_out.empty()) {
+      md << "tfem runs left out, max |H_n - H_0| above 1e-13:";
+      for (const record* r : left_out) {
+        std::snprintf(line, sizeof line, " %s %s (%.1e, final error %.1e);", r->method.c_str(), r->setting.c_str(),
+                      r->energy_error, r->error);
+        md << line;
+      }
+      md << "\n\n";
+    }
     write_target_table(md, curves, is_tfem);
     // Per method: the cheapest run at final error <= 1e-10 (the target's accuracy), and the
     // largest energy error over all its runs (for tfem: whether it is energy-exact at every h).
     md << "\nPer method, the cheapest run with final error <= 1e-10 (else, marked *, the most accurate run), and\n"
-       << "the largest max |H_n - H_0| over all of the method's runs:\n\n"
+       << "the largest max |H_n - H_0| over all of the method's runs on the curve:\n\n"
        << "| method | setting | steps | final error | max \\|H_n - H_0\\| | cpu | max \\|H_n - H_0\\|, all runs |\n"
        << "| --- | --- | --- | --- | --- | --- | --- |\n";
     for (const auto& [method, curve] : curves) {

@@ -1,0 +1,139 @@
+$d0 << EOD
+0.000456624 0.0403547
+0.00141701 0.00260417
+0.00454403 0.000163078
+0.0125947 1.01936e-05
+0.0434539 6.37104e-07
+0.187869 3.9819e-08
+0.754183 2.48869e-09
+EOD
+$d1 << EOD
+5.00527e-05 0.000139535
+7.84231e-05 9.1133e-05
+0.000101998 5.74673e-06
+0.000170991 3.59684e-07
+0.000288937 2.24882e-08
+0.000528786 1.40564e-09
+0.000947732 8.78567e-11
+0.00181437 5.49243e-12
+0.00409492 3.46286e-13
+EOD
+$d2 << EOD
+4.9218e-05 0.00287735
+7.11702e-05 7.75642e-05
+9.03749e-05 9.77197e-08
+0.000141529 1.79333e-09
+0.000260435 2.81262e-11
+0.000397688 4.3715e-13
+0.000763668 4.44089e-15
+0.00141162 5.7801e-15
+EOD
+$d3 << EOD
+6.17162e-05 0.00435905
+6.89641e-05 6.447e-05
+9.82102e-05 2.02051e-07
+0.000159014 7.69583e-11
+0.000251538 3.01661e-13
+0.000395047 2.60902e-15
+0.000653005 2.28983e-15
+0.00134155 1.61676e-15
+EOD
+$d4 << EOD
+6.58699e-05 0.000432363
+8.33514e-05 4.43631e-06
+0.000113489 4.5384e-09
+0.000165581 2.90434e-13
+0.000257089 3.73312e-15
+0.000431243 3.84415e-15
+0.00072505 3.3723e-15
+EOD
+$d5 << EOD
+8.82592e-05 3.81393e-05
+9.31135e-05 2.32078e-07
+0.000125439 9.3032e-11
+0.000169552 2.72005e-15
+0.0002989 1.84575e-15
+0.000486115 1.51268e-15
+0.000951778 1.92901e-15
+EOD
+$d6 << EOD
+4.77588e-06 0.00685218
+6.37609e-06 0.000292075
+1.10873e-05 3.56054e-05
+2.02599e-05 2.74557e-06
+4.38364e-05 1.87248e-07
+8.73619e-05 1.21811e-08
+0.000174975 7.76057e-10
+0.000326831 4.89562e-11
+0.000659491 3.03849e-12
+0.00137211 2.35194e-13
+EOD
+$d7 << EOD
+9.038e-06 0.00243702
+1.31001e-05 8.16875e-05
+1.4002e-05 9.80852e-06
+1.72213e-05 8.85669e-07
+2.35732e-05 9.71445e-08
+3.30551e-05 9.59726e-09
+4.82098e-05 9.54044e-10
+7.29179e-05 9.75233e-11
+0.000114342 9.4804e-12
+0.000171118 8.45553e-13
+0.000256449 7.49401e-14
+EOD
+$d8 << EOD
+1.03147e-05 0.00265856
+1.21075e-05 0.000307132
+1.61761e-05 3.03238e-05
+2.06034e-05 1.37321e-06
+2.23297e-05 1.06287e-07
+2.67443e-05 1.15452e-08
+3.09161e-05 1.03605e-09
+3.82173e-05 9.03333e-11
+4.80152e-05 7.78064e-12
+7.16039e-05 1.13713e-12
+7.45175e-05 1.32568e-13
+EOD
+$d9 << EOD
+7.09385e-05 0.00907333
+0.000138744 0.00135702
+0.00013761 0.000139983
+0.000209091 1.17627e-05
+0.000375384 7.42863e-07
+0.000450671 1.51129e-07
+0.00048127 2.39824e-08
+0.000683119 3.41259e-09
+0.00123346 4.50497e-10
+EOD
+$d10 << EOD
+6.0241e-05 0.0058766
+0.000117369 0.00011287
+0.00018195 6.43836e-05
+0.000160344 1.16104e-06
+0.000214368 3.94035e-07
+0.000261253 8.27481e-08
+0.000475832 1.19307e-08
+0.000519205 5.85609e-10
+0.000682612 3.90654e-11
+EOD
+set terminal pngcairo size 1200,800 font ',11'
+set output 'energy_exact_double_pendulum_T1.5.png'
+set title 'work-precision: energy_exact_double_pendulum_T1.5 (final-state error, max norm, vs quad-precision reference)' noenhanced
+set logscale xy
+set format x '10^{%L}'
+set format y '10^{%L}'
+set xlabel 'CPU time per run [s]'
+set ylabel 'final error'
+set grid
+set key outside right top noenhanced
+plot $d0 using 1:2 with linespoints title 'tfem cG(1) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#e41a1c', \
+     $d1 using 1:2 with linespoints title 'tfem cG(2) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#ff7f00', \
+     $d2 using 1:2 with linespoints title 'tfem cG(3) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#a65628', \
+     $d3 using 1:2 with linespoints title 'tfem cG(4) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#984ea3', \
+     $d4 using 1:2 with linespoints title 'tfem cG(5) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#377eb8', \
+     $d5 using 1:2 with linespoints title 'tfem cG(6) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#4daf4a', \
+     $d6 using 1:2 with linespoints title 'odeint rk4' lw 2 dt 2 pt 6 lc rgb '#1b9e77', \
+     $d7 using 1:2 with linespoints title 'odeint dopri5' lw 2 dt 2 pt 6 lc rgb '#d95f02', \
+     $d8 using 1:2 with linespoints title 'odeint rkf78' lw 2 dt 2 pt 6 lc rgb '#7570b3', \
+     $d9 using 1:2 with linespoints title 'cvode BDF' lw 2 dt 2 pt 6 lc rgb '#e7298a', \
+     $d10 using 1:2 with linespoints title 'cvode Adams' lw 2 dt 2 pt 6 lc rgb '#66a61e'

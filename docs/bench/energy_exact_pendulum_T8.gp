@@ -1,0 +1,156 @@
+$d0 << EOD
+0.000487302 0.119103
+0.0012674 0.0073217
+0.00396507 0.000457097
+0.0122473 2.85666e-05
+0.0392734 1.7854e-06
+0.142585 1.11588e-07
+0.566751 6.97423e-09
+EOD
+$d1 << EOD
+0.000613288 0.270634
+0.00159696 0.0172626
+0.00486343 0.00108013
+0.0156864 6.75131e-05
+0.0404519 4.21959e-06
+0.119608 2.63724e-07
+0.449697 1.64828e-08
+EOD
+$d2 << EOD
+5.64146e-05 0.00450385
+7.97133e-05 0.000330848
+0.00012536 2.13813e-05
+0.000206641 1.34816e-06
+0.000369442 8.44468e-08
+0.000720326 5.28086e-09
+0.00130408 3.30103e-10
+0.00239444 2.06386e-11
+0.0043278 1.29718e-12
+EOD
+$d3 << EOD
+7.12028e-05 0.00497907
+6.57394e-05 7.69755e-06
+8.89857e-05 3.44833e-07
+0.00014109 6.06121e-09
+0.00023826 9.76876e-11
+0.000400169 1.54898e-12
+0.000715601 3.73035e-14
+0.00133378 1.59872e-14
+EOD
+$d4 << EOD
+7.77751e-05 5.06891e-06
+9.71619e-05 2.17326e-08
+0.000149761 9.10765e-11
+0.000240054 3.67262e-13
+0.000404204 6.66134e-15
+0.000695415 4.88498e-15
+EOD
+$d5 << EOD
+9.57163e-05 2.93678e-09
+0.000119848 1.82299e-12
+0.000174203 1.68754e-14
+0.000265265 9.32587e-15
+0.000433846 9.76996e-15
+EOD
+$d6 << EOD
+0.000116493 7.03002e-10
+0.000142938 1.73195e-13
+0.000200224 4.88498e-15
+0.000297832 4.88498e-15
+0.000466193 4.88498e-15
+EOD
+$d7 << EOD
+6.40304e-06 0.00277662
+1.08674e-05 2.13928e-05
+2.04055e-05 5.082e-06
+3.8443e-05 4.87071e-07
+7.56225e-05 3.57291e-08
+0.00015005 2.39808e-09
+0.000295921 1.5501e-10
+0.00060017 1.03615e-11
+0.00118772 6.27942e-13
+0.0023575 1.89626e-13
+EOD
+$d8 << EOD
+9.16251e-06 0.0145591
+1.20798e-05 0.00134545
+1.47695e-05 0.00012536
+2.16318e-05 9.45932e-06
+3.24215e-05 1.05919e-06
+4.20246e-05 1.12771e-07
+6.18085e-05 1.12283e-08
+8.87218e-05 1.12903e-09
+0.000134321 1.14336e-10
+0.000199752 1.12377e-11
+0.000311264 1.68754e-12
+EOD
+$d9 << EOD
+9.80406e-06 0.0114229
+1.07905e-05 0.00203686
+1.49104e-05 8.67999e-05
+1.67979e-05 1.97533e-05
+2.15446e-05 6.87062e-07
+2.52256e-05 6.14333e-08
+3.12427e-05 3.9003e-09
+4.22008e-05 2.53754e-10
+5.09019e-05 1.51479e-11
+6.69888e-05 5.58664e-13
+9.57733e-05 2.75335e-14
+EOD
+$d10 << EOD
+1.36296e-05 0.000125084
+2.4704e-05 7.80506e-06
+4.84578e-05 4.87622e-07
+9.30137e-05 3.04733e-08
+0.000183911 1.90455e-09
+0.00036824 1.18895e-10
+0.000728853 7.47624e-12
+0.00143938 5.16032e-13
+0.0029374 3.71259e-13
+0.00569018 3.55271e-13
+EOD
+$d11 << EOD
+0.000173035 0.082129
+0.000218679 0.00191294
+0.000277081 0.000297951
+0.000484339 5.70874e-05
+0.000646388 8.84315e-06
+0.00101149 7.95197e-07
+0.00148576 5.5958e-08
+0.00178129 9.93983e-09
+0.00237217 2.27519e-09
+EOD
+$d12 << EOD
+0.00012385 0.0152905
+0.000175372 0.00284804
+0.000242813 0.000147316
+0.000305769 5.04134e-06
+0.000405582 1.42972e-06
+0.000548537 2.00666e-07
+0.000712696 1.67325e-08
+0.000985352 1.03003e-09
+0.00131574 2.09703e-10
+EOD
+set terminal pngcairo size 1200,800 font ',11'
+set output 'energy_exact_pendulum_T8.png'
+set title 'work-precision: energy_exact_pendulum_T8 (final-state error, max norm, vs quad-precision reference)' noenhanced
+set logscale xy
+set format x '10^{%L}'
+set format y '10^{%L}'
+set xlabel 'CPU time per run [s]'
+set ylabel 'final error'
+set grid
+set key outside right top noenhanced
+plot $d0 using 1:2 with linespoints title 'tfem cG(1) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#e41a1c', \
+     $d1 using 1:2 with linespoints title 'tfem cG(1) exact' lw 2 dt 1 pt 7 lc rgb '#ff7f00', \
+     $d2 using 1:2 with linespoints title 'tfem cG(2) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#a65628', \
+     $d3 using 1:2 with linespoints title 'tfem cG(3) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#984ea3', \
+     $d4 using 1:2 with linespoints title 'tfem cG(4) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#377eb8', \
+     $d5 using 1:2 with linespoints title 'tfem cG(5) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#4daf4a', \
+     $d6 using 1:2 with linespoints title 'tfem cG(6) discrete-gradient' lw 2 dt 1 pt 7 lc rgb '#000000', \
+     $d7 using 1:2 with linespoints title 'odeint rk4' lw 2 dt 2 pt 6 lc rgb '#1b9e77', \
+     $d8 using 1:2 with linespoints title 'odeint dopri5' lw 2 dt 2 pt 6 lc rgb '#d95f02', \
+     $d9 using 1:2 with linespoints title 'odeint rkf78' lw 2 dt 2 pt 6 lc rgb '#7570b3', \
+     $d10 using 1:2 with linespoints title 'odeint symplectic sb3a' lw 2 dt 2 pt 6 lc rgb '#e7298a', \
+     $d11 using 1:2 with linespoints title 'cvode BDF' lw 2 dt 2 pt 6 lc rgb '#66a61e', \
+     $d12 using 1:2 with linespoints title 'cvode Adams' lw 2 dt 2 pt 6 lc rgb '#e6ab02'
