@@ -95,6 +95,25 @@ TEST(Iteration, FixedPointHeadersHaveNoHessianAndNoTangent) {
   }
 }
 
+// discrete-gradient:N with N > k: the stage form with N stages and the energy correction; the
+// header says N. With k = 1 and N = 1 it is the rule (47), not a corrected midpoint rule.
+TEST(Iteration, DiscreteGradientWithNPointsHasNStages) {
+  const std::string h = header("models/pendulum.toml", 2, "discrete-gradient:3", emitted_iteration::fixed_point);
+  EXPECT_TRUE(has(h, "static constexpr int n_unknowns = 3 * n_state;"));
+  EXPECT_TRUE(has(h, "static constexpr int n_quad = 3;"));
+  EXPECT_TRUE(has(h, "quadrature_name = \"discrete-gradient:3\""));
+  EXPECT_TRUE(has(h, "energy_correction = true"));
+  EXPECT_TRUE(has(h, "HBVM(2, 3)"));
+  EXPECT_TRUE(has(h, "static constexpr double D[k][n_quad]"));
+  const std::string k1 = header("models/pendulum.toml", 1, "discrete-gradient:1", emitted_iteration::fixed_point);
+  EXPECT_TRUE(has(k1, "discrete_gradient_residual"));
+  EXPECT_FALSE(has(k1, "energy_correction"));
+  EXPECT_TRUE(has(k1, "quadrature_name = \"discrete-gradient:1\""));
+  const std::string k1n2 = header("models/pendulum.toml", 1, "discrete-gradient:2", emitted_iteration::fixed_point);
+  EXPECT_TRUE(has(k1n2, "energy_correction = true"));
+  EXPECT_TRUE(has(k1n2, "static constexpr int n_unknowns = 2 * n_state;"));
+}
+
 TEST(Iteration, AutomaticAndNewtonHeadersHaveEverything) {
   for (const auto it : {emitted_iteration::automatic, emitted_iteration::newton})
     for (const auto& r : every_form) {

@@ -110,7 +110,13 @@ TEST(Quadrature, FloatGaussMatchesClosedFormsAndIntegratesDegree2NMinus1) {
 TEST(Quadrature, ParsesNamesAndRejectsBadOnes) {
   EXPECT_EQ(tfem::gen::parse_quadrature("gauss:7").points, 7);
   EXPECT_EQ(tfem::gen::parse_quadrature("midpoint").name(), "midpoint");
-  for (const char* bad : {"gauss:0", "gauss:", "gauss:-1", "gauss:x", "Gauss:2", "simpson", ""})
+  EXPECT_EQ(tfem::gen::parse_quadrature("discrete-gradient").points, 0);  // k points, the default
+  EXPECT_EQ(tfem::gen::parse_quadrature("discrete-gradient").name(), "discrete-gradient");
+  EXPECT_EQ(tfem::gen::parse_quadrature("discrete-gradient:4").points, 4);
+  EXPECT_EQ(tfem::gen::parse_quadrature("discrete-gradient:4").name(), "discrete-gradient:4");
+  EXPECT_EQ(tfem::gen::parse_quadrature("discrete-gradient:4").identifier(), "discrete_gradient_4");
+  for (const char* bad : {"gauss:0", "gauss:", "gauss:-1", "gauss:x", "Gauss:2", "simpson", "", "discrete-gradient:0",
+                          "discrete-gradient:", "discrete-gradient:x", "discrete-gradient:-2", "discrete-gradient:2.5"})
     EXPECT_THROW(tfem::gen::parse_quadrature(bad), std::invalid_argument) << bad;
 }
 
