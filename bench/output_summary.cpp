@@ -198,8 +198,9 @@ void write_energy_exact_summary(const std::vector<record>& records, const std::v
   std::ofstream md(path);
   md << "# tfem energy-exact work-precision summary\n\n"
      << "Written by `tfem bench --only energy-exact --out DIR` (bench/main.cpp, bench/tfem_energy_exact.cpp,\n"
-     << "bench/peers_odeint.cpp, bench/peers_cvode.cpp). tfem's energy-exact schemes only: cG(1) `discrete-gradient` (the rule (47))\n"
-     << "and, on the pendulum, cG(1) `exact` (the divided differences (26)); cG(k) `discrete-gradient` for\n"
+     << "bench/peers_odeint.cpp, bench/peers_cvode.cpp). tfem's energy-exact schemes only: cG(1)\n"
+     << "`discrete-gradient` (the rule (47)) and, on the pendulum, cG(1) `exact` (the divided differences\n"
+     << "(26)); cG(k) `discrete-gradient` for\n"
      << "k = 2..6 (k-point Gauss with the scalar energy correction, fixed-point iteration;\n"
      << "docs/energy-exact.md). The peers, which do not conserve H, are those of the work-precision group:\n"
      << "Boost.Odeint (rk4, dopri5, rkf78; symplectic sb3a on the pendulum) and CVODE (Adams, BDF).\n"

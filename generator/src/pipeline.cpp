@@ -20,8 +20,8 @@ void check_scheme_request(int k, const quadrature_spec& q) {
     // integrate the degree 2k - 2 products of the test space for the energy balance).
     if (q.points < k)
       throw std::invalid_argument("--quadrature: '" + q.name() + "' needs at least k = " + std::to_string(k) +
-                                  " Gauss points (got " + std::to_string(q.points) + "): fewer do not determine the element's k nodal "
-                                  "increments");
+                                  " Gauss points (got " + std::to_string(q.points) +
+                                  "): fewer do not determine the element's k nodal increments");
   }
 }
 

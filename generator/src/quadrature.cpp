@@ -31,8 +31,8 @@ std::string quadrature_spec::identifier() const {
 }
 
 quadrature_spec parse_quadrature(const std::string& text) {
-  const std::string accepted =
-      "expected gauss:N (N = 1.." + std::to_string(max_gauss_points) + "), midpoint, trapezoidal, exact, discrete-gradient or discrete-gradient:N";
+  const std::string accepted = "expected gauss:N (N = 1.." + std::to_string(max_gauss_points) +
+                               "), midpoint, trapezoidal, exact, discrete-gradient or discrete-gradient:N";
   quadrature_spec s;
   if (text == "midpoint") s.kind = quadrature_kind::midpoint;
   else if (text == "trapezoidal") s.kind = quadrature_kind::trapezoidal;
@@ -42,7 +42,8 @@ quadrature_spec parse_quadrature(const std::string& text) {
     s.points = 0;  // k points, k known only with the scheme (plan_scheme)
   } else if (text.rfind("discrete-gradient:", 0) == 0) {
     const std::string n = text.substr(18);
-    const std::string why = "'" + text + "': the number of Gauss points of discrete-gradient:N must be a whole number from k to " +
+    const std::string why = "'" + text +
+                            "': the number of Gauss points of discrete-gradient:N must be a whole number from k to " +
                             std::to_string(max_gauss_points);
     if (n.empty() || n.size() > 4 || n.find_first_not_of("0123456789") != std::string::npos)
       throw std::invalid_argument(why);
