@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "output.hpp"
+#include "run.hpp"
 #include "stress.hpp"
 #include "stress_pendulum_k1_exact.hpp"
 #include <tfem/cg_stepper.hpp>
@@ -132,10 +133,10 @@ section brouwer(const settings& s) {
       n_max, samples.size(), plotted ? "" : " (gnuplot FAILED)");
   auto line = [&](const char* what, const growth& g, double p, double p_raw) {
     if (!g.result.ok()) return format("%s: FAILED: %s", what, g.result.message().c_str());
-    return format("%s: |H_n - H_0| = %.2e at n = %zu (max %.2e), growth exponent %.3f (%.3f), %.2f Newton it/step, "
+    return format("%s: |H_n - H_0| = %.2e at n = %zu (max %.2e), growth exponent %.3f (%.3f), %s, "
                   "%.1f s",
                   what, g.abs_dH.back(), n_max, g.running_max.back(), p, p_raw,
-                  double(g.result.newton_iterations) / double(g.result.steps), g.seconds);
+                  per_step_text(g.result).c_str(), g.seconds);
   };
   out.lines.push_back(line("compensated summation (default)", with, p_with, p_with_raw));
   out.lines.push_back(line("plain summation (set_compensated_summation(false))", without, p_without, p_without_raw));

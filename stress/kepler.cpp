@@ -41,8 +41,8 @@ std::string one_case(const char* label, double e, double h, double periods, int 
   if (!s.result.ok())
     return what + format("FAILED after %zu steps (t = %.4g): %s", s.result.steps, s.result.t_fail,
                          s.result.message().c_str());
-  return what + format("max|H-H0| = %.2e, max|L-L0| = %.2e, max|A-A0| = %.2e, %.2f Newton it/step%s, %.2f s",
-                       s.max_abs_dH, s.max_abs_dinv[L], dA, s.iterations_per_step(),
+  return what + format("max|H-H0| = %.2e, max|L-L0| = %.2e, max|A-A0| = %.2e, %s%s, %.2f s",
+                       s.max_abs_dH, s.max_abs_dinv[L], dA, per_step_text(s.result).c_str(),
                        s.result.halvings ? format(", %zu halved elements", s.result.halvings).c_str() : "",
                        s.seconds);
 }

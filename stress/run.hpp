@@ -53,6 +53,15 @@ run_stats<Scheme> run_steps(tfem::cg_stepper<Scheme>& stepper, typename tfem::cg
   return run_steps(stepper, z, h, n, [](const auto&, double) {}, options);
 }
 
+// What the iteration did per step, for stress.md: linear solves (Newton, simplified
+// Newton) and fixed-point sweeps (the automatic iteration takes either, per step).
+inline std::string per_step_text(const tfem::integrate_result& r) {
+  if (r.steps == 0) return "no steps";
+  const double n = double(r.steps);
+  return format("%.2f solves + %.2f sweeps per step", double(r.newton_iterations) / n,
+                double(r.fixed_point_sweeps) / n);
+}
+
 // "ok" or the failure in one line, for stress.md.
 inline std::string status_text(const tfem::integrate_result& r) {
   return r.ok() ? std::string("Newton converged in every step") : "FAILED: " + r.message();

@@ -38,9 +38,9 @@ std::string one_case(const char* label, double modulus, double h, double periods
   std::string what = format("k = %g (q0 = pi - %.3g, period %.4g), %s, h = %g (%zu steps, %g periods): ", modulus,
                             M_PI - exact.q0, exact.period(), label, h, n, periods);
   if (!s.result.ok()) return what + "FAILED: " + s.result.message();
-  return what + format("max|q - q_exact| = %.2e, max|p - p_exact| = %.2e, max|H-H0| = %.1e, %.2f Newton it/step, "
+  return what + format("max|q - q_exact| = %.2e, max|p - p_exact| = %.2e, max|H-H0| = %.1e, %s, "
                        "%.2f s",
-                       max_dq, max_dp, s.max_abs_dH, s.iterations_per_step(), s.seconds);
+                       max_dq, max_dp, s.max_abs_dH, per_step_text(s.result).c_str(), s.seconds);
 }
 
 }  // namespace

@@ -30,8 +30,8 @@ std::string one_case(const char* label, double h, double T, int max_halvings, cs
   std::string what = format("%s (%s form), h = %g days (%zu steps)%s: ", label, Scheme::form, h, n,
                             max_halvings ? format(", max_halvings = %d", max_halvings).c_str() : "");
   if (!s.result.ok()) return what + "FAILED: " + s.result.message();
-  return what + format("max|H-H0|/|H0| = %.2e (H0 = %.6e), %.2f Newton it/step%s, %.2f s", relative, s.H0,
-                       s.iterations_per_step(),
+  return what + format("max|H-H0|/|H0| = %.2e (H0 = %.6e), %s%s, %.2f s", relative, s.H0,
+                       per_step_text(s.result).c_str(),
                        s.result.halvings ? format(", %zu halved elements", s.result.halvings).c_str() : "", s.seconds);
 }
 
