@@ -111,7 +111,12 @@ class event_detector {
   using state_type = Eigen::Matrix<double, n_state, 1>;
   using hit_type = event_hit<n_state>;
 
-  explicit event_detector(const typename Scheme::parameters& P) : P_(P) {}
+  explicit event_detector(const typename Scheme::parameters& P) : P_(P) {
+    // The nodes in time order (the first, alpha = 0, is the previous element's end).
+    for (int I = 0; I <= Scheme::k; ++I) order_[std::size_t(I)] = I;
+    std::sort(order_.begin(), order_.end(),
+              [](int a, int b) { return Scheme::nodes[std::size_t(a)] < Scheme::nodes[std::size_t(b)]; });
+  }
 
   // The first node: g there is the reference for the first element's signs.
   void start(const state_type& z) {
@@ -127,16 +132,11 @@ class event_detector {
   bool after_step(const Stepper& stepper, OnHit&& on_hit) {
     const double t0 = stepper.last_start(), h = stepper.last_step();
     const auto& element = stepper.last_element();
-    // The nodes in time order; the first (alpha = 0) is the previous end, whose g we have.
-    std::array<int, Scheme::k + 1> order;
-    for (int I = 0; I <= Scheme::k; ++I) order[std::size_t(I)] = I;
-    std::sort(order.begin(), order.end(),
-              [](int a, int b) { return Scheme::nodes[std::size_t(a)] < Scheme::nodes[std::size_t(b)]; });
     hits_.clear();
     std::array<double, n_events> g_before = g_, g_after{};
     double t_before = t0;
-    for (std::size_t j = 1; j < order.size(); ++j) {
-      const int I = order[j];
+    for (std::size_t j = 1; j < order_.size(); ++j) {  // node 0 is the previous end, whose g we have
+      const int I = order_[j];
       const double t_after = t0 + Scheme::nodes[std::size_t(I)] * h;
       const state_type z_I = element.col(I);
       Scheme::events(P_, z_I.data(), g_after.data());
@@ -179,6 +179,7 @@ class event_detector {
 
  private:
   typename Scheme::parameters P_;
+  std::array<int, Scheme::k + 1> order_{};  // node indices by time
   std::array<double, n_events> g_{};
   std::vector<hit_type> hits_;
   hit_type terminal_{};
