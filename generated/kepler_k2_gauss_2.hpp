@@ -108,6 +108,25 @@ struct scheme {
     return 0;
   }
 
+  // H = T(p) + V(q): dH/dq (g[0..ndof)) reads only q = z[0..ndof), dH/dp (g[0..ndof)) only
+  // p = z[ndof..n_state), for the Gauss-Seidel sweep of the fixed point (gauss_seidel_map).
+  static int gradient_q([[maybe_unused]] const parameters& P, const double* z, double* g) {
+    const double q1 = z[0];
+    const double q2 = z[1];
+    const double t_0 = std::sqrt(q1 * q1 + q2 * q2);
+    const double t_1 = (t_0 * t_0) * t_0;
+    g[0] = (P.mu * q1) / t_1;
+    g[1] = (P.mu * q2) / t_1;
+    return 0;
+  }
+  static int gradient_p([[maybe_unused]] const parameters& P, const double* z, double* g) {
+    const double p1 = z[2];
+    const double p2 = z[3];
+    g[0] = p1;
+    g[1] = p2;
+    return 0;
+  }
+
   // grad H and the Hessian entries listed in hessian_pattern, sharing subexpressions.
   template <class T = double>
   static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, [[maybe_unused]] T* hs) {
@@ -182,6 +201,12 @@ struct scheme {
   // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).
   static int fixed_point_map(const parameters& P, const double* z1, const double* y, double h, double* phi) {
     return tfem::forms::stage_fixed_point_map<scheme>(P, z1, y, h, phi);
+  }
+
+  // The same fixed point swept Gauss-Seidel style (H = T(p) + V(q)): the p stages from the
+  // current q stages, then the q stages from the new p stages.
+  static int gauss_seidel_map(const parameters& P, const double* z1, const double* y, double h, double* phi) {
+    return tfem::forms::stage_gauss_seidel_map<scheme>(P, z1, y, h, phi);
   }
 
   // Residual and its exact tangent (column-major): blocks delta_lm Id - h a_lm Jmat Hess H(z_1 + Y_m),

@@ -138,6 +138,14 @@ int header_writer::n_unknowns() const {
   return stage_count() * (eliminated() ? n_ : 2 * n_);
 }
 
+bool header_writer::gauss_seidel() const {
+  if (m_.natural() || !plan_.stage_unknowns || eliminated() || plan_.energy_correction) return false;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      if (!m_.hess[i][n_ + j].is_zero()) return false;
+  return true;
+}
+
 // Unknowns per state component: k nodal increments, or one stage increment per node of the
 // rule in the stage form (more than k only for discrete-gradient:N with N > k).
 int header_writer::stage_count() const {
@@ -380,6 +388,30 @@ void header_writer::tables() {
   table("W", "[k][n_quad]", s_.W);
   out_ << "  // N_Jl = M_J(xi_l), J = 2..k+1: z(xi_l) = z_1 + sum_J N_Jl d_J (M_1 drops out, (43)).\n";
   table("N", "[k][n_quad]", s_.N);
+  if (eliminated()) {
+    // The fixed-point map multiplied out, Phi_I = -h Einv_e_I M^-1 p_1 - h^2 sum_l Einv_W_Il
+    // M^-1 dV/dq(q(xi_l)): the runtime prepares the first term and M^-1 once per step
+    // (forms/eliminated_form.hpp), and each sweep costs the forces and one product per stage.
+    // Each entry is exact (or 60 digits) before it is rounded once.
+    const auto el = eliminate(s_.element);
+    const GiNaC::matrix Ei = exact_inverse(el.E_increments());
+    std::vector<ex> Ee(k);
+    std::vector<std::vector<ex>> EW(k, std::vector<ex>(nq));
+    for (int I = 0; I < k; ++I) {
+      ex a = 0;
+      for (int J = 0; J < k; ++J) a += Ei(I, J) * el.e[J];
+      Ee[I] = a.expand();
+      for (std::size_t l = 0; l < nq; ++l) {
+        ex b = 0;
+        for (int J = 0; J < k; ++J) b += Ei(I, J) * s_.W[J][l];
+        EW[I][l] = b.expand();
+      }
+    }
+    out_ << "  // Einv_e = E^-1 e and Einv_W = E^-1 W, each entry rounded once: the fixed-point map as\n"
+         << "  // Phi_I = -h Einv_e_I M^-1 p_1 - h^2 sum_l Einv_W_Il M^-1 dV/dq(q(xi_l)).\n";
+    vector_table("Einv_e", "[k]", Ee);
+    table("Einv_W", "[k][n_quad]", EW);
+  }
   if (with_tangent() && loop_tangent()) {
     // The loop assembly of the tangent reads the products W_Il N_Jl, rounded once from exact.
     std::vector<std::string> blocks;

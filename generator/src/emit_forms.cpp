@@ -61,6 +61,10 @@ void header_writer::stage_members() {
        << delegate("residual", "y", "R", "stage_residual") << "\n"
        << "  // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).\n"
        << delegate("fixed_point_map", "y", "phi", "stage_fixed_point_map") << "\n";
+  if (gauss_seidel())
+    out_ << "  // The same fixed point swept Gauss-Seidel style (H = T(p) + V(q)): the p stages from the\n"
+         << "  // current q stages, then the q stages from the new p stages.\n"
+         << delegate("gauss_seidel_map", "y", "phi", "stage_gauss_seidel_map") << "\n";
   if (with_tangent()) stage_tangent();
   out_ << "  // Stage form: d_J = sum_l D_Jl Y_l, and Y_l = sum_J N_Jl d_J (e.g. of a predictor's d).\n"
        << "  static int nodes_from_unknowns(const parameters&, const double*, const double* y, double, double* dz) {\n"

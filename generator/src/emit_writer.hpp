@@ -86,6 +86,9 @@ class header_writer {
   }
   int n_unknowns() const;
   int stage_count() const;
+  // H = T(p) + V(q) in the stage form: the fixed point can sweep Gauss-Seidel style
+  // (gauss_seidel_map), with dH/dq and dH/dp as kernels of their own.
+  bool gauss_seidel() const;
   // The tangent is assembled by loops (runtime/tfem/forms) instead of one assignment per entry.
   bool loop_tangent() const { return n_unknowns() > o_.max_unrolled_unknowns; }
 

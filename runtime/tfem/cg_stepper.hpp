@@ -334,7 +334,9 @@ class cg_stepper {
         return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
       } else if constexpr (supports_fixed_point<Scheme>()) {
         auto map = [&](const unknowns_type& u, unknowns_type& phi) {
-          if constexpr (has_fixed_point_map<Scheme>::value) {
+          if constexpr (has_gauss_seidel_map<Scheme>::value) {
+            return Scheme::gauss_seidel_map(parameters_, z1.data(), u.data(), h, phi.data());
+          } else if constexpr (has_fixed_point_map<Scheme>::value) {
             return Scheme::fixed_point_map(parameters_, z1.data(), u.data(), h, phi.data());
           } else {
             // R(x) = x - Phi(x) in these forms (scheme_traits.hpp).

@@ -30,6 +30,15 @@ struct has_fixed_point_map<S, std::void_t<decltype(S::fixed_point_map(
                                   std::declval<const typename S::parameters&>(), std::declval<const double*>(),
                                   std::declval<const double*>(), 0.0, std::declval<double*>()))>> : std::true_type {};
 
+// A Gauss-Seidel sweep of the same fixed point (stage form of H = T(p) + V(q),
+// forms/stage_form.hpp); the fixed-point iteration prefers it to fixed_point_map.
+template <class S, class = void>
+struct has_gauss_seidel_map : std::false_type {};
+template <class S>
+struct has_gauss_seidel_map<S, std::void_t<decltype(S::gauss_seidel_map(
+                                   std::declval<const typename S::parameters&>(), std::declval<const double*>(),
+                                   std::declval<const double*>(), 0.0, std::declval<double*>()))>> : std::true_type {};
+
 template <class S, class = void>
 struct has_gradient_hessian : std::false_type {};
 template <class S>

@@ -192,6 +192,55 @@ TEST(FixedPointMap, IsXMinusSRForEveryCommittedHeader) {
   check_map<g::pendulum_k3_gauss_3::scheme>("pendulum_k3_gauss_3");
 }
 
+// The Gauss-Seidel sweep of a separable H (forms/stage_form.hpp) is the fixed-point map
+// applied in two halves: its p stages are those of Phi(x), its q stages those of Phi at
+// (x_q, its own p stages). Both sides are evaluated independently (the header's combined
+// gradient kernel against its split ones, whose CSE differs), so they agree to rounding.
+template <class S>
+void check_gauss_seidel(const char* name) {
+  SCOPED_TRACE(name);
+  static_assert(tfem::has_gauss_seidel_map<S>::value, "a separable stage-form header sweeps Gauss-Seidel style");
+  constexpr int n = S::ndof, ns = S::n_state;
+  std::mt19937 rng(2024);
+  const typename S::parameters P;
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const vec z1 = start_state<S>(rng);
+    vec x(S::n_unknowns), gs(S::n_unknowns), jac(S::n_unknowns);
+    for (auto& v : x) v = u(rng);
+    ASSERT_EQ(S::gauss_seidel_map(P, z1.data(), x.data(), 0.05, gs.data()), 0);
+    ASSERT_EQ(S::fixed_point_map(P, z1.data(), x.data(), 0.05, jac.data()), 0);
+    vec mixed = x;  // (x_q, p stages of the sweep)
+    for (int l = 0; l < S::n_quad; ++l)
+      for (int i = 0; i < n; ++i) mixed[l * ns + n + i] = gs[l * ns + n + i];
+    vec jac2(S::n_unknowns);
+    ASSERT_EQ(S::fixed_point_map(P, z1.data(), mixed.data(), 0.05, jac2.data()), 0);
+    vec expected(S::n_unknowns);
+    for (int l = 0; l < S::n_quad; ++l)
+      for (int i = 0; i < n; ++i) {
+        expected[l * ns + n + i] = jac[l * ns + n + i];
+        expected[l * ns + i] = jac2[l * ns + i];
+      }
+    vec diff(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) diff[i] = gs[i] - expected[i];
+    const double err = inf_norm(diff) / inf_norm(expected);
+    EXPECT_LE(err, 1e-15) << "trial " << trial;
+    worst = std::max(worst, err);
+  }
+  std::printf("  %-42s worst |GS - two half Jacobi sweeps| / |GS| = %.2e\n", name, worst);
+}
+
+TEST(FixedPointMap, GaussSeidelSweepIsTwoHalfSweepsOfTheMap) {
+  check_gauss_seidel<g::kepler_k2_gauss_2::scheme>("kepler_k2_gauss_2");
+  check_gauss_seidel<g::pendulum_k1_midpoint::scheme>("pendulum_k1_midpoint");
+  check_gauss_seidel<g::pendulum_k2_gauss_2::scheme>("pendulum_k2_gauss_2");
+  check_gauss_seidel<g::pendulum_k3_gauss_3::scheme>("pendulum_k3_gauss_3");
+  // Natural systems (M(q), or the full form of a constant M): the plain map only.
+  static_assert(!tfem::has_gauss_seidel_map<g::double_pendulum_k1_midpoint::scheme>::value);
+  static_assert(!tfem::has_gauss_seidel_map<g::fpu_k2_gauss_2::scheme>::value);
+}
+
 TEST(FixedPointMap, IsXMinusSRForTheReducedHeaders) {
   check_map<g::coupled_masses_k2_gauss_2::scheme>("coupled_masses_k2_gauss_2");
   check_map<g::coupled_masses_k2_gauss_2_fixed_point::scheme>("fp coupled_masses_k2_gauss_2");

@@ -114,6 +114,26 @@ TEST(Iteration, DiscreteGradientWithNPointsHasNStages) {
   EXPECT_TRUE(has(k1n2, "static constexpr int n_unknowns = 2 * n_state;"));
 }
 
+// The Gauss-Seidel sweep (split gradient kernels) only where H = T(p) + V(q) in the stage
+// form: not with a q-p coupling, not in the nodal form, not for the energy correction.
+TEST(Iteration, GaussSeidelSweepOnlyForSeparableStageForms) {
+  auto gen = [](const std::string& hamiltonian, int k, const std::string& quadrature) {
+    const std::string text = "name = \"m\"\nhamiltonian = \"" + hamiltonian +
+                             "\"\n[coordinates]\nq = [\"q\"]\np = [\"p\"]\n[initial]\nq = [\"0.5\"]\np = [\"0\"]\n";
+    const auto m = tfem::gen::read_model_string(text, "m.toml");
+    return tfem::gen::generate(m, k, tfem::gen::parse_quadrature(quadrature), "m.toml",
+                               tfem::gen::form_request::automatic, emitted_iteration::fixed_point)
+        .header;
+  };
+  const std::string separable = gen("p^2/2 - cos(q)", 2, "gauss:2");
+  EXPECT_TRUE(has(separable, "static int gauss_seidel_map("));
+  EXPECT_TRUE(has(separable, "static int gradient_q("));
+  EXPECT_TRUE(has(separable, "static int gradient_p("));
+  EXPECT_FALSE(has(gen("p^2/2 - cos(q) + q*p/10", 2, "gauss:2"), "gauss_seidel_map"));
+  EXPECT_FALSE(has(gen("p^2/2 - cos(q)", 2, "gauss:3"), "gauss_seidel_map"));            // nodal form
+  EXPECT_FALSE(has(gen("p^2/2 - cos(q)", 2, "discrete-gradient"), "gauss_seidel_map"));  // corrected
+}
+
 TEST(Iteration, AutomaticAndNewtonHeadersHaveEverything) {
   for (const auto it : {emitted_iteration::automatic, emitted_iteration::newton})
     for (const auto& r : every_form) {

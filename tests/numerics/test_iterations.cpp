@@ -122,6 +122,38 @@ TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
 #endif
 }
 
+// The same header with its Gauss-Seidel sweep hidden: the runtime falls back to the
+// Jacobi-style fixed_point_map (a member of another signature hides the base's).
+template <class S>
+struct jacobi_only : S {
+  static void gauss_seidel_map() = delete;
+};
+
+// H = T(p) + V(q): the Gauss-Seidel sweep reaches the same root (Newton's, to round-off)
+// in far fewer sweeps than the Jacobi-style map: measured on the pendulum, cG(2) gauss:2,
+// 2000 steps, 4.33 against 6.28 sweeps per step at h = 0.01 and 7.0 against 11.9 at h = 0.1
+// (tfem bench --only fixed-point). The bound 0.75 leaves room for a different machine's
+// rounding; a sweep that were Jacobi again would give 1.
+TEST(Iterations, GaussSeidelSweepNeedsFewerSweepsForTheSameRoot) {
+  using S = tfem_generated::pendulum_k2_gauss_2::scheme;
+  static_assert(tfem::has_gauss_seidel_map<S>::value && !tfem::has_gauss_seidel_map<jacobi_only<S>>::value);
+  for (const double h : {0.01, 0.1}) {
+    const auto newton = run<S>(iteration_kind::newton, h, 2000);
+    const auto gs = run<S>(iteration_kind::fixed_point, h, 2000);
+    const auto jacobi = run<jacobi_only<S>>(iteration_kind::fixed_point, h, 2000);
+    ASSERT_TRUE(newton.result.ok() && gs.result.ok() && jacobi.result.ok());
+    const double scale = newton.z.lpNorm<Eigen::Infinity>();
+    EXPECT_LE((gs.z - newton.z).lpNorm<Eigen::Infinity>() / scale, 1e-12) << "h = " << h;
+    EXPECT_LE((jacobi.z - newton.z).lpNorm<Eigen::Infinity>() / scale, 1e-12) << "h = " << h;
+    const double ratio = double(gs.result.fixed_point_sweeps) / double(jacobi.result.fixed_point_sweeps);
+    EXPECT_LE(ratio, 0.75) << "h = " << h;
+    std::printf("h = %g: sweeps per step Gauss-Seidel %.2f, Jacobi %.2f (ratio %.2f); to Newton %.1e and %.1e\n", h,
+                gs.result.fixed_point_sweeps / 2000.0, jacobi.result.fixed_point_sweeps / 2000.0, ratio,
+                (gs.z - newton.z).lpNorm<Eigen::Infinity>() / scale,
+                (jacobi.z - newton.z).lpNorm<Eigen::Infinity>() / scale);
+  }
+}
+
 template <class S>
 void expect_energy_kept(const char* name, double h, std::size_t n) {
   for (const iteration_kind kind : {iteration_kind::newton, iteration_kind::fixed_point,

@@ -85,6 +85,48 @@ TFEM_FORMS_INLINE int stage_fixed_point_map(const typename S::parameters& P, con
   return 0;
 }
 
+// Phi swept Gauss-Seidel style, for H = T(p) + V(q) (the scheme's gradient_q reads only q,
+// gradient_p only p): first the p stages from the current q stages,
+//   Phi_p,l = -h sum_m a_lm dH/dq(q_1 + Yq_m),
+// then the q stages from these new p stages,
+//   Phi_q,l = h sum_m a_lm dH/dp(p_1 + Phi_p,m).
+// The same k gradient evaluations per sweep as Phi, and the same fixed points; but each sweep
+// now carries the update of the p stages into the q stages, as the q-only iteration of
+// GNI_IRK2 does (Hairer, Lubich & Wanner, GNI, VIII.6), so a sweep contracts like two
+// Jacobi sweeps: measured on the pendulum (h = 0.01), 3.6 sweeps per step against 6.3
+// (tfem bench --only fixed-point). The input Yp is not read. At a fixed point Y of this
+// map, R(Y) = 0; near it, |R(Y)| <= (1 + h |a| L) |Y - Phi(Y)|, so the fixed point's
+// residual test (fixed_point.hpp) stays a test of R.
+template <class S>
+TFEM_FORMS_INLINE int stage_gauss_seidel_map(const typename S::parameters& P, const double* z1, const double* y,
+                                             double h, double* phi) {
+  constexpr int n = S::ndof, ns = S::n_state;
+  double g[S::n_quad][n];
+  for (int m = 0; m < S::n_quad; ++m) {
+    double zm[ns];
+    for (int i = 0; i < n; ++i) zm[i] = z1[i] + y[m * ns + i];
+    if (const int fault = S::gradient_q(P, zm, g[m])) return fault;
+  }
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
+      phi[l * ns + n + i] = -h * s;
+    }
+  for (int m = 0; m < S::n_quad; ++m) {
+    double zm[ns];
+    for (int i = 0; i < n; ++i) zm[n + i] = z1[n + i] + phi[m * ns + n + i];
+    if (const int fault = S::gradient_p(P, zm, g[m])) return fault;
+  }
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
+      phi[l * ns + i] = h * s;
+    }
+  return 0;
+}
+
 // The tangent dR/dY (column-major, n_unknowns^2) as loops over the blocks and the
 // Hessian pattern: delta_lm Id - h a_lm Jmat Hess H(z_1 + Y_m). For large systems, where
 // the generator's one-assignment-per-entry assembly would not compile in reasonable time;
