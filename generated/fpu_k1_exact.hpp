@@ -57,6 +57,10 @@ struct scheme {
   static constexpr double W[k][n_quad] = {{(1.0 / 2), (1.0 / 2)}};
   // N_Jl = M_J(xi_l), J = 2..k+1: z(xi_l) = z_1 + sum_J N_Jl d_J (M_1 drops out, (43)).
   static constexpr double N[k][n_quad] = {{0.2113248654051871, 0.7886751345948129}};
+  // Einv_e = E^-1 e and Einv_W = E^-1 W, each entry rounded once: the fixed-point map as
+  // Phi_I = -h Einv_e_I M^-1 p_1 - h^2 sum_l Einv_W_Il M^-1 dV/dq(q(xi_l)).
+  static constexpr double Einv_e[k] = {-1.0};
+  static constexpr double Einv_W[k][n_quad] = {{(1.0 / 4), (1.0 / 4)}};
 
   // Initial values ([initial] of the model file).
   static void initial_state([[maybe_unused]] const parameters& P, double* z) {

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <tfem/fixed_point.hpp>
+#include <tfem/forms/eliminated_form.hpp>
 #include <tfem/forms/energy_correction.hpp>
 #include <tfem/newton.hpp>
 #include <tfem/scheme_traits.hpp>
@@ -331,6 +332,10 @@ class cg_stepper {
           return forms::corrected_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
                                                                 mu_, phi.data());
         };
+        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+      } else if constexpr (has_eliminated_products<Scheme>::value) {
+        const forms::eliminated_prepared_map<Scheme> prepared(parameters_, z1.data(), h);
+        auto map = [&](const unknowns_type& u, unknowns_type& phi) { return prepared(u.data(), phi.data()); };
         return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
       } else if constexpr (supports_fixed_point<Scheme>()) {
         auto map = [&](const unknowns_type& u, unknowns_type& phi) {

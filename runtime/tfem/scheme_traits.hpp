@@ -39,6 +39,13 @@ struct has_gauss_seidel_map<S, std::void_t<decltype(S::gauss_seidel_map(
                                    std::declval<const typename S::parameters&>(), std::declval<const double*>(),
                                    std::declval<const double*>(), 0.0, std::declval<double*>()))>> : std::true_type {};
 
+// The eliminated form's map multiplied out (Einv_e, Einv_W): the fixed point then runs on
+// forms::eliminated_prepared_map, prepared once per step.
+template <class S, class = void>
+struct has_eliminated_products : std::false_type {};
+template <class S>
+struct has_eliminated_products<S, std::void_t<decltype(S::Einv_e), decltype(S::Einv_W)>> : std::true_type {};
+
 template <class S, class = void>
 struct has_gradient_hessian : std::false_type {};
 template <class S>

@@ -392,6 +392,44 @@ TEST(FixedPointMap, MassMatrixInverseAndItsFault) {
   S::initial_state(P, z1.data());
   EXPECT_EQ(S::mass_matrix_inverse(P, Mi), 1);
   EXPECT_EQ(S::fixed_point_map(P, z1.data(), x.data(), 0.05, phi.data()), 1);
+  const tfem::forms::eliminated_prepared_map<S> prepared(P, z1.data(), 0.05);
+  EXPECT_EQ(prepared(x.data(), phi.data()), 1);
+}
+
+// The eliminated form's map prepared once per step (forms/eliminated_form.hpp) is the
+// header's fixed_point_map multiplied out: E^-1 e and E^-1 W are rounded once by the
+// generator instead of being applied in two roundings, so the two agree to a few ulps of
+// the larger term, on random x and at two step sizes; for a dense and a diagonal M.
+template <class S>
+void check_prepared_map(const char* name) {
+  SCOPED_TRACE(name);
+  static_assert(tfem::has_eliminated_products<S>::value, "an eliminated-form header has Einv_e and Einv_W");
+  std::mt19937 rng(7);
+  const typename S::parameters P;
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  double worst = 0;
+  for (const double h : {0.05, 0.5})
+    for (int trial = 0; trial < 20; ++trial) {
+      const vec z1 = start_state<S>(rng);
+      vec x(S::n_unknowns), phi(S::n_unknowns), prepared_phi(S::n_unknowns);
+      for (auto& v : x) v = u(rng);
+      ASSERT_EQ(S::fixed_point_map(P, z1.data(), x.data(), h, phi.data()), 0);
+      const tfem::forms::eliminated_prepared_map<S> prepared(P, z1.data(), h);
+      ASSERT_EQ(prepared(x.data(), prepared_phi.data()), 0);
+      vec diff(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) diff[i] = prepared_phi[i] - phi[i];
+      const double err = inf_norm(diff) / inf_norm(phi);
+      EXPECT_LE(err, 2e-15) << "h = " << h << ", trial " << trial;  // measured <= 2.9e-16
+      worst = std::max(worst, err);
+    }
+  std::printf("  %-42s worst |prepared - fixed_point_map| / |Phi| = %.2e\n", name, worst);
+}
+
+TEST(FixedPointMap, PreparedEliminatedMapIsTheHeadersMap) {
+  check_prepared_map<g::coupled_masses_k2_gauss_2::scheme>("coupled_masses_k2_gauss_2 (dense M)");
+  check_prepared_map<g::fpu_k1_exact::scheme>("fpu_k1_exact");
+  check_prepared_map<g::fpu_k2_gauss_2::scheme>("fpu_k2_gauss_2");
+  check_prepared_map<g::coupled_masses_k2_gauss_2_fixed_point::scheme>("fp coupled_masses_k2_gauss_2");
 }
 
 }  // namespace

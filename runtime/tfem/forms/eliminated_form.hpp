@@ -122,6 +122,54 @@ inline int eliminated_fixed_point_map(const typename S::parameters& P, const dou
   return 0;
 }
 
+// The same map for one element, prepared once per step: z_1, h and M^-1 stay fixed while
+// the fixed point sweeps, so with the scheme's products Einv_e = E^-1 e and
+// Einv_W = E^-1 W (each rounded once by the generator),
+//   Phi_I(Dq) = c_I + sum_l B_Il M^-1 dV/dq(q(xi_l)),   c_I = -h Einv_e_I M^-1 p_1,
+//   B_Il = -h^2 Einv_W_Il,
+// a sweep costs the forces, one M^-1 product per stage and k n_quad n multiply-adds; the
+// p_1 term and M^-1 are not rebuilt in every sweep, as eliminated_fixed_point_map does.
+// Its doubles differ from that map's by rounding only (tests/forms).
+template <class S>
+class eliminated_prepared_map {
+  static constexpr int n = S::ndof, k = S::k, nq = S::n_quad;
+
+ public:
+  eliminated_prepared_map(const typename S::parameters& P, const double* z1, double h) : P_(P), z1_(z1) {
+    fault_ = Mi_.load_inverse(P);
+    if (fault_) return;  // M^-1 is not there; operator() reports the fault
+    double v1[n];
+    Mi_.apply(z1 + n, v1);
+    for (int I = 0; I < k; ++I) {
+      for (int i = 0; i < n; ++i) c_[I][i] = -h * S::Einv_e[I] * v1[i];
+      for (int l = 0; l < nq; ++l) B_[I][l] = -h * h * S::Einv_W[I][l];
+    }
+  }
+  // phi = Phi(x); returns the fault of mass_matrix_inverse (1: M not positive definite).
+  int operator()(const double* x, double* phi) const {
+    if (fault_) return fault_;
+    for (int I = 0; I < k; ++I)
+      for (int i = 0; i < n; ++i) phi[I * n + i] = c_[I][i];
+    for (int l = 0; l < nq; ++l) {
+      double ql[n], f[n], g[n];
+      eliminated_stage_value<S>(l, z1_, x, ql);
+      S::force(P_, ql, f);
+      Mi_.apply(f, g);
+      for (int I = 0; I < k; ++I)
+        for (int i = 0; i < n; ++i) phi[I * n + i] += B_[I][l] * g[i];
+    }
+    return 0;
+  }
+
+ private:
+  const typename S::parameters& P_;
+  const double* z1_;
+  constant_mass<S> Mi_;
+  double c_[k][n];
+  double B_[k][nq];
+  int fault_ = 0;
+};
+
 // Residual and exact tangent (Tables II-IV, (b)): K = K1 + h sum_l W_Il N_Jl d2V/dq2
 // (column-major).
 template <class S>
