@@ -38,7 +38,8 @@ target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_RUNTIME_DIR="${PROJECT_SOURCE_DIR}/runtime"
   TFEM_EIGEN_INCLUDE_DIR="${EIGEN3_INCLUDE_DIR}"
   TFEM_RUNNER_LIBRARY="$<TARGET_FILE:tfem_runner>"
-  TFEM_RUNNER_LINK_FLAGS="${CMAKE_EXE_LINKER_FLAGS}"
+  # -pthread: the runner library's ensemble runs on std::threads.
+  TFEM_RUNNER_LINK_FLAGS="${CMAKE_EXE_LINKER_FLAGS} -pthread"
   TFEM_BINARY_DIR_FOR_PCH="${PROJECT_BINARY_DIR}"
   # An installed tfem finds its runtime, runner and models relative to its own place.
   TFEM_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"

@@ -15,11 +15,15 @@ target_compile_features(tfem_runtime INTERFACE cxx_std_17)
 install(TARGETS tfem_runtime EXPORT tfemTargets)
 install(DIRECTORY tfem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 
-add_library(tfem_runner STATIC runner/runner_main.cpp)
+add_library(tfem_runner STATIC runner/runner_main.cpp runner/ensemble.cpp runner/ensemble_members.cpp
+                               runner/lyapunov.cpp)
 target_link_libraries(tfem_runner PRIVATE tfem_runtime nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(tfem_runner PRIVATE CLI11::CLI11)
 endif()
+# The ensemble runs its members on std::threads (runner/ensemble.cpp).
+find_package(Threads REQUIRED)
+target_link_libraries(tfem_runner PUBLIC Threads::Threads)
 target_compile_options(tfem_runner PRIVATE -Wall -Wextra)
 # An installed `tfem run` compiles runner/scheme_main.cpp against the installed runtime and
 # links this library (generator/cli/installation.cpp finds them from the executable's place).

@@ -1,5 +1,6 @@
 // tfem: model file -> generated cG(k) stepper -> run.
 //   tfem run [MODEL] [--k K] [--quadrature Q] [--h H] [--T T] [--out DIR]
+//   tfem ensemble MODEL --grid NAME=FROM:TO:COUNT,... | --samples FILE.csv [--threads N]
 //   tfem gen MODEL [--k K] [--quadrature Q] -o FILE
 //   tfem tableau --k K --quadrature Q [--json]
 #include <unistd.h>
@@ -224,17 +225,42 @@ int main(int argc, char** argv) {
   int max_iter = 0;
   bool quiet = false;
   std::string steps_file, random_steps;
+  std::vector<std::string> sets, initials;
+  std::string tol_text, h_min_text, h_max_text, step_control_text;
+  bool no_refinement = false;
+  int halvings = 0;
+  // The options of a scheme and its scene, the same for `tfem run` and `tfem ensemble`
+  // (only one of them runs, so they share the variables).
+  auto add_scheme_options = [&](CLI::App* sub) {
+    sub->add_option("--k", k_text, "polynomial degree k >= 1 (default: [scene] k, else 1)");
+    sub->add_option("--quadrature", choice.quadrature, quadrature_help + " (default: [scene], else gauss:k)");
+    sub->add_option("--h", h, "time step");
+    sub->add_option("--T", T, "end time");
+    sub->add_option("--set", sets, "NAME=VALUE: set a model parameter for this run, no recompiling (repeatable)");
+    sub->add_option("--initial", initials,
+                    "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+    sub->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
+    sub->add_option("--iteration", iteration_text, iteration_help)
+        ->check(CLI::IsMember({"auto", "fixed-point", "simplified-newton", "newton"}));
+    sub->add_flag("--quiet", quiet, "print only errors");
+    sub->add_flag("--no-refinement", no_refinement,
+                  "exact (26) and discrete-gradient (47): skip the long-double refinement of each step");
+    sub->add_option("--tol", tol_text,
+                    "RTOL[:ATOL]: step size control (--h is the first step; ATOL default RTOL); "
+                    "energy-exact schemes keep H to round-off with it");
+    sub->add_option("--h-min", h_min_text, "with --tol: the smallest step allowed (default 1e-12 of the interval)");
+    sub->add_option("--h-max", h_max_text, "with --tol: the largest step allowed (default none)");
+    sub->add_option("--step-control", step_control_text,
+                    "fixed (default), standard (needs --tol) or reversible: steps proportional to the model's "
+                    "[step_control] time_scale, the first one --h, chosen by a time-symmetric rule");
+    sub->add_option("--retry-halvings", halvings,
+                    "retry a failed element as two halves, up to N times nested (default 0: off; counted in "
+                    "summary.json)");
+  };
   auto* run = app.add_subcommand("run", "generate, compile (cached) and run a model's scene");
   run->add_option("model", model_path, "model file (default: the double pendulum of paper section 5.2)");
-  run->add_option("--k", k_text, "polynomial degree k >= 1 (default: [scene] k, else 1)");
-  run->add_option("--quadrature", choice.quadrature, quadrature_help + " (default: [scene], else gauss:k)");
-  run->add_option("--h", h, "time step");
-  run->add_option("--T", T, "end time");
   run->add_option("--out", out_dir, "output directory for trajectory.csv and summary.json (default: tfem-out/MODEL)");
-  std::vector<std::string> sets, initials;
-  run->add_option("--set", sets, "NAME=VALUE: set a model parameter for this run, no recompiling (repeatable)");
-  run->add_option("--initial", initials,
-                  "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+  add_scheme_options(run);
   std::string scan;
   run->add_option("--scan", scan,
                   "NAME=FROM:TO:COUNT: run COUNT values of a parameter or an initial value with one compiled "
@@ -244,28 +270,25 @@ int main(int argc, char** argv) {
                   "write the state at t0, t0 + DT, ... from each element's polynomial (no extra steps)");
   std::size_t every = 1;
   run->add_option("--every", every, "write every N-th time node to trajectory.csv (the last one always; default 1)");
-  run->add_option("--max-iterations", max_iter, "Newton iterations allowed per step (default 25)");
-  run->add_option("--iteration", iteration_text, iteration_help)
-      ->check(CLI::IsMember({"auto", "fixed-point", "simplified-newton", "newton"}));
   run->add_option("--steps", steps_file, "file of step sizes, one per line, instead of --h (T = their sum)");
   run->add_option("--random-steps", random_steps, "HMIN:HMAX:SEED: random step sizes instead of --h (needs T)");
-  run->add_flag("--quiet", quiet, "print only errors");
-  bool no_refinement = false;
-  run->add_flag("--no-refinement", no_refinement,
-                "exact (26) and discrete-gradient (47): skip the long-double refinement of each step");
-  std::string tol_text, h_min_text, h_max_text;
-  run->add_option("--tol", tol_text,
-                  "RTOL[:ATOL]: step size control (--h is the first step; ATOL default RTOL); "
-                  "energy-exact schemes keep H to round-off with it");
-  run->add_option("--h-min", h_min_text, "with --tol: the smallest step allowed (default 1e-12 of the interval)");
-  run->add_option("--h-max", h_max_text, "with --tol: the largest step allowed (default none)");
-  std::string step_control_text;
-  run->add_option("--step-control", step_control_text,
-                  "fixed (default), standard (needs --tol) or reversible: steps proportional to the model's "
-                  "[step_control] time_scale, the first one --h, chosen by a time-symmetric rule");
-  int halvings = 0;
-  run->add_option("--retry-halvings", halvings,
-                  "retry a failed element as two halves, up to N times nested (default 0: off; counted in summary.json)");
+
+  // ensemble: many members (initial values, parameters) with one compiled stepper on all cores.
+  auto* ens = app.add_subcommand(
+      "ensemble", "run many initial values and parameters with one compiled stepper on all cores (docs/ensemble.md)");
+  ens->add_option("model", model_path, "model file")->required();
+  ens->add_option("--out", out_dir, "output directory for ensemble.csv (default: tfem-out/MODEL-ensemble)");
+  add_scheme_options(ens);
+  std::string grid_text, samples_path, threads_text, lyapunov_tau_text, lyapunov_d0_text;
+  ens->add_option("--grid", grid_text,
+                  "NAME=FROM:TO:COUNT[,NAME=FROM:TO:COUNT...]: every combination of these parameters and "
+                  "initial values (names as in the model file), the first varying slowest");
+  ens->add_option("--samples", samples_path,
+                  "FILE.csv: one member per row, a header row of parameter and state variable names");
+  ens->add_option("--threads", threads_text, "threads (default: all cores)");
+  ens->add_option("--lyapunov-tau", lyapunov_tau_text,
+                  "segment length of the finite-time Lyapunov indicator (default 100 h; 0: none, half the work)");
+  ens->add_option("--lyapunov-d0", lyapunov_d0_text, "distance of the Lyapunov neighbour (default 1e-8)");
 
   // compare: several schemes on one scene. The default (and `tfem run` without a model):
   // the paper's section 5.2 point, the double pendulum with the midpoint rule, 3-point
@@ -335,8 +358,8 @@ int main(int argc, char** argv) {
     // One line, like every other error (CLI11's own printer adds a second line).
     return fail(e.what());
   }
-  if (gen->count("--quadrature") + run->count("--quadrature") > 0) choice.quadrature_given = true;
-  if (gen->count("--k") + run->count("--k") > 0) {
+  if (gen->count("--quadrature") + run->count("--quadrature") + ens->count("--quadrature") > 0) choice.quadrature_given = true;
+  if (gen->count("--k") + run->count("--k") + ens->count("--k") > 0) {
     try {
       choice.k = parse_degree("--k", k_text);
     } catch (const std::invalid_argument& e) {
@@ -448,10 +471,11 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    // run
+    // run or ensemble: the same scheme options, passed to the compiled runner
+    CLI::App* const sub = *ens ? ens : run;
     // What the command line gave, not the value: `--h nan` is an error, not "use the scene".
     const bool variable_steps = run->count("--steps") + run->count("--random-steps") > 0;
-    bool has_h = run->count("--h") > 0, has_T = run->count("--T") > 0;
+    bool has_h = sub->count("--h") > 0, has_T = sub->count("--T") > 0;
     if (!has_h && !variable_steps) {
       if (!m.defaults.h) return fail(m.file + ": [scene] h: missing; give --h");
       h = *m.defaults.h;
@@ -468,7 +492,22 @@ int main(int argc, char** argv) {
     if (max_iter < 0) return fail("--max-iterations: must be >= 1");
     if (every < 1) return fail("--every: must be >= 1");
     // Each model its own default output folder (tfem-out/<model file name>).
-    if (run->count("--out") == 0) out_dir = "tfem-out/" + std::filesystem::path(model_path).stem().string();
+    if (sub->count("--out") == 0)
+      out_dir = "tfem-out/" + std::filesystem::path(model_path).stem().string() + (*ens ? "-ensemble" : "");
+    if (*ens && grid_text.empty() == samples_path.empty())
+      return fail(grid_text.empty() ? "tfem ensemble: give the members, --grid NAME=FROM:TO:COUNT,... or --samples FILE.csv"
+                                    : "tfem ensemble: --grid and --samples are mutually exclusive");
+    if (*ens && sub->count("--threads")) {
+      std::size_t used = 0;
+      long n = 0;
+      try {
+        n = std::stol(threads_text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != threads_text.size() || n < 1 || n > 4096)
+        return fail("--threads: expected a whole number from 1 to 4096, got '" + threads_text + "'");
+    }
     const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
     std::vector<std::string> args = {r.executable, "--h", std::to_string(0), "--T", "0", "--out", out_dir};
     args.insert(args.end(), {"--quadrature-name", r.quadrature_name});
@@ -486,10 +525,10 @@ int main(int argc, char** argv) {
     if (max_iter > 0) args.insert(args.end(), {"--max-iterations", std::to_string(max_iter)});
     args.insert(args.end(), {"--iteration", iteration_text});
     if (halvings != 0) args.insert(args.end(), {"--retry-halvings", std::to_string(halvings)});
-    if (run->count("--tol")) args.insert(args.end(), {"--tol", tol_text});
-    if (run->count("--h-min")) args.insert(args.end(), {"--h-min", h_min_text});
-    if (run->count("--h-max")) args.insert(args.end(), {"--h-max", h_max_text});
-    if (run->count("--step-control")) args.insert(args.end(), {"--step-control", step_control_text});
+    if (sub->count("--tol")) args.insert(args.end(), {"--tol", tol_text});
+    if (sub->count("--h-min")) args.insert(args.end(), {"--h-min", h_min_text});
+    if (sub->count("--h-max")) args.insert(args.end(), {"--h-max", h_max_text});
+    if (sub->count("--step-control")) args.insert(args.end(), {"--step-control", step_control_text});
     if (no_refinement) args.push_back("--no-refinement");
     for (const auto& a : sets) args.insert(args.end(), {"--set", a});
     for (const auto& a : initials) args.insert(args.end(), {"--initial", a});
@@ -499,6 +538,13 @@ int main(int argc, char** argv) {
       char dt_text[40];
       std::snprintf(dt_text, sizeof dt_text, "%.17g", dt_out);
       args.insert(args.end(), {"--dt-out", dt_text});
+    }
+    if (*ens) {
+      if (!grid_text.empty()) args.insert(args.end(), {"--grid", grid_text});
+      if (!samples_path.empty()) args.insert(args.end(), {"--samples", samples_path});
+      if (ens->count("--threads")) args.insert(args.end(), {"--threads", threads_text});
+      if (ens->count("--lyapunov-tau")) args.insert(args.end(), {"--lyapunov-tau", lyapunov_tau_text});
+      if (ens->count("--lyapunov-d0")) args.insert(args.end(), {"--lyapunov-d0", lyapunov_d0_text});
     }
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;

@@ -25,7 +25,10 @@
 #include <vector>
 #include <unistd.h>  // isatty
 
+#include "ensemble.hpp"
+#include "runner_text.hpp"
 #include "scheme_runner.hpp"
+#include "swept_value.hpp"
 
 namespace tfem::runner {
 
@@ -100,21 +103,6 @@ class node_builder {
   std::string source_;
   std::vector<double> nodes_;
 };
-
-// Whole of `text` as a double (locale-independent); false if it is not exactly one number.
-inline bool parse_double(const std::string& text, double& value) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;
-  const auto [end, ec] = std::from_chars(first, last, value);
-  return ec == std::errc() && end == last && first != last;
-}
-
-inline std::string format_g(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
 
 // --steps FILE: one step size per line; blank lines and lines starting with # are ignored.
 inline std::vector<double> nodes_from_file(const std::string& path, double t0) {
@@ -205,18 +193,6 @@ inline std::vector<double> random_nodes(const random_steps_spec& spec, double t0
 }  // namespace
 
 namespace {
-
-std::string text_g(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", x);
-  return buffer;
-}
-
-std::string join_names(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s.empty() ? "none" : s;
-}
 
 // NAME=VALUE pairs from --set (one per option) or --initial (comma-separated, option
 // repeatable), checked against the names the scheme knows; `what` names them in errors.
@@ -324,54 +300,13 @@ class csv_sink final : public node_sink {
   bool pending_ = false;
 };
 
-// Below this |H0| the energy error is reported in absolute terms only: a relative error
-// against an H0 that is zero up to rounding says nothing (the pendulum released from the
-// horizontal has H0 = -m g l cos(pi/2), about 6e-16), and no warning can judge it.
-constexpr double tiny_energy = 1e-12;
 // A relative energy error above this is not a discretisation error worth keeping: the step
 // is too large for the dynamics. It gets a warning (the run still converged: status ok).
 constexpr double energy_warning_level = 1e-2;
 
-// --scan NAME=FROM:TO:COUNT: which value (a parameter, else a state variable's initial
-// value) and the COUNT equally spaced values from FROM to TO (both included).
-struct scan_spec {
-  std::string name;
-  bool parameter = true;
-  std::size_t index = 0;
-  std::vector<double> values;
-};
-
-scan_spec parse_scan(const std::string& text, const scheme_description& d) {
-  const std::string usage = "--scan: expected NAME=FROM:TO:COUNT (e.g. g=1:20:64), got '" + text + "'";
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw std::runtime_error(usage);
-  scan_spec s;
-  s.name = text.substr(0, eq);
-  const std::string range = text.substr(eq + 1);
-  const auto a = range.find(':');
-  const auto b = a == std::string::npos ? a : range.find(':', a + 1);
-  if (b == std::string::npos || range.find(':', b + 1) != std::string::npos) throw std::runtime_error(usage);
-  double from = NAN, to = NAN, count = NAN;
-  if (!parse_double(range.substr(0, a), from) || !parse_double(range.substr(a + 1, b - a - 1), to) ||
-      !parse_double(range.substr(b + 1), count) || !std::isfinite(from) || !std::isfinite(to))
-    throw std::runtime_error(usage);
-  if (!(count >= 1 && count <= 1e6 && count == std::floor(count)))
-    throw std::runtime_error("--scan: COUNT must be a whole number from 1 to 1000000, got '" + range.substr(b + 1) + "'");
-  auto in = [&](const std::vector<std::string>& names) { return std::find(names.begin(), names.end(), s.name); };
-  if (const auto it = in(d.parameter_names); it != d.parameter_names.end()) {
-    s.index = std::size_t(it - d.parameter_names.begin());
-  } else if (const auto st = in(d.state_names); st != d.state_names.end()) {
-    s.parameter = false;
-    s.index = std::size_t(st - d.state_names.begin());
-  } else {
-    throw std::runtime_error("--scan: '" + s.name + "' is neither a parameter (" + join_names(d.parameter_names) +
-                             ") nor a state variable (" + join_names(d.state_names) + ")");
-  }
-  const auto n = static_cast<std::size_t>(count);
-  for (std::size_t i = 0; i < n; ++i)
-    s.values.push_back(n == 1 ? from : from + (to - from) * double(i) / double(n - 1));
-  if (n > 1) s.values.back() = to;
-  return s;
+// --scan NAME=FROM:TO:COUNT (swept_value.hpp).
+swept_value parse_scan(const std::string& text, const scheme_description& d) {
+  return parse_swept_value("--scan", text, d, "g=1:20:64");
 }
 
 // Receives the nodes of a scan run: only the progress is shown.
@@ -384,7 +319,7 @@ class no_output final : public node_sink {
 // status, steps, H0, max |dH| (absolute and relative), each invariant's drift, the final
 // H, Newton iterations per step and ns per step. A value whose run fails keeps its row
 // (status says why, the numbers are where it stopped) and makes the exit status 2.
-int run_scan(const scheme_runner& scheme, const scheme_description& d, const run_request& base, const scan_spec& scan,
+int run_scan(const scheme_runner& scheme, const scheme_description& d, const run_request& base, const swept_value& scan,
              const std::string& out, bool quiet) {
   namespace fs = std::filesystem;
   fs::create_directories(out);
@@ -480,6 +415,20 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   app.add_option("--set", sets, "NAME=VALUE: a parameter of the model (repeatable; default: the model file's)");
   app.add_option("--initial", initials,
                  "NAME=VALUE[,NAME=VALUE...]: initial values of state variables (default: the model's [initial])");
+  std::string grid_text, samples_path;
+  app.add_option("--grid", grid_text,
+                 "NAME=FROM:TO:COUNT[,NAME=FROM:TO:COUNT...]: an ensemble of every combination of these "
+                 "parameters and initial values; one row per member in DIR/ensemble.csv (no trajectory)");
+  app.add_option("--samples", samples_path,
+                 "FILE.csv: an ensemble of one member per row (a header row of parameter and state names)");
+  unsigned threads = 0;
+  app.add_option("--threads", threads, "with --grid or --samples: threads (default 0: all cores)");
+  double lyapunov_tau = NAN, lyapunov_d0 = 1e-8;
+  auto* tau_option = app.add_option("--lyapunov-tau", lyapunov_tau,
+                                    "with --grid or --samples: segment length of the Lyapunov indicator (default "
+                                    "100 h; 0: none)");
+  app.add_option("--lyapunov-d0", lyapunov_d0, "with --grid or --samples: the neighbour's distance")
+      ->capture_default_str();
   std::string scan_text;
   app.add_option("--scan", scan_text,
                  "NAME=FROM:TO:COUNT: run COUNT equally spaced values of a parameter or an initial value with "
@@ -661,6 +610,34 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.control = control;
   request.extended_refinement = !no_refinement;
   request.dt_out = dt_out;
+
+  if (!grid_text.empty() || !samples_path.empty()) {
+    if (!grid_text.empty() && !samples_path.empty()) return error("--grid and --samples are mutually exclusive");
+    if (!scan_text.empty()) return error("--scan is not allowed with --grid or --samples");
+    if (variable)
+      return error(std::string(from_file ? "--steps" : "--random-steps") + " is not allowed with --grid or --samples");
+    if (dt_option->count() > 0 || every != 1)
+      return error("--dt-out and --every are not allowed with --grid or --samples (an ensemble writes no trajectory)");
+    ensemble_settings settings;
+    settings.grid = grid_text;
+    settings.samples = samples_path;
+    settings.threads = threads;
+    settings.lyapunov.tau = tau_option->count() ? lyapunov_tau : 100.0 * h;
+    settings.lyapunov.d0 = lyapunov_d0;
+    if (!(std::isfinite(settings.lyapunov.tau) && settings.lyapunov.tau >= 0))
+      return error("--lyapunov-tau must be a finite number >= 0, got " + text_g(settings.lyapunov.tau));
+    if (!(std::isfinite(lyapunov_d0) && lyapunov_d0 > 0))
+      return error("--lyapunov-d0 must be a positive finite number, got " + text_g(lyapunov_d0));
+    settings.out = out;
+    settings.quiet = quiet;
+    try {
+      settings.initial = parse_assignments(initials, d.state_names, "--initial", "state variables");
+      request.initial_state.clear();  // each member's own, from its parameters
+      return run_ensemble(scheme, d, request, settings);
+    } catch (const std::exception& e) {
+      return error(e.what());
+    }
+  }
 
   if (!scan_text.empty()) {
     try {
