@@ -37,8 +37,11 @@ built=$(date +%s)
 status=0
 # Left out here (the plain suite runs them): four end-to-end tests that spend their minutes
 # compiling unsanitized runners with the system compiler for many schemes; what they run of
-# the sanitized generator and runner library, the other end-to-end tests run too.
-skip='^(ModelNames\.EmitterAndKeywordNamesAreOrdinaryNames|Plot\.WritesThePngsOfARun|Compare\.TableReferenceErrorAndEnergyPlot|RunInputs\.DtOutEvaluatesTheElementPolynomial)$'
+# the sanitized generator and runner library, the other end-to-end tests run too. Also left
+# out: the two ensemble tests of the Lyapunov indicator's values (a runner each, and long
+# runs of the unsanitized stepper); the ensemble's threads and failed members, in the
+# sanitized runner library, are tested here by the other two.
+skip='^(ModelNames\.EmitterAndKeywordNamesAreOrdinaryNames|Plot\.WritesThePngsOfARun|Compare\.TableReferenceErrorAndEnergyPlot|RunInputs\.DtOutEvaluatesTheElementPolynomial|Ensemble\.HarmonicOscillatorIndicatorIsZero|Ensemble\.ChaoticHenonHeilesOrbitHasAPositiveIndicator)$'
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "$skip" || status=$?
 end=$(date +%s)
 echo "test-sanitized: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s"

@@ -50,6 +50,7 @@ lyapunov_result finite_time_lyapunov(const scheme_runner& scheme, const run_requ
 
   const std::size_t n = recorded.last_state().size();
   std::vector<double> direction(n, 1.0 / std::sqrt(double(n)));  // any unit vector would do
+  const bool uniform = !reference.adaptive && !reference.reversible && !reference.nodes;
   run_request request = reference;
   request.adaptive = false;
   request.reversible = false;
@@ -58,9 +59,13 @@ lyapunov_result finite_time_lyapunov(const scheme_runner& scheme, const run_requ
   double sum = 0.0, covered = 0.0;
   for (std::size_t j = 0; j + 1 < ends.size(); ++j) {
     nodes.assign(times.begin() + std::ptrdiff_t(ends[j].node), times.begin() + std::ptrdiff_t(ends[j + 1].node) + 1);
-    request.nodes = &nodes;
     request.t0 = nodes.front();
     request.T = nodes.back();
+    // Uniform steps: the neighbour steps with the same h from node to node (integrate_const
+    // counts the whole steps in the segment); only each segment's last step is T - t,
+    // h up to the rounding of t. Else (step size control, given nodes): the nodes
+    // themselves, whose differences are the reference's steps up to that rounding.
+    request.nodes = uniform ? nullptr : &nodes;
     request.initial_state = ends[j].z;
     for (std::size_t i = 0; i < n; ++i) request.initial_state[i] += settings.d0 * direction[i];
     last_state_sink neighbour(n);

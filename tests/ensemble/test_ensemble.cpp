@@ -1,0 +1,167 @@
+// `tfem ensemble` end to end: the finite-time Lyapunov indicator (FTLI) of orbits whose
+// behaviour is known, one compiled stepper on 1 and 2 threads writing the same bytes, and
+// a member that fails (a NaN initial value, a Newton failure) reported in its row while
+// the others are exactly what a single `tfem run` of the same inputs gives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../support/command.hpp"
+
+namespace {
+
+const std::string tfem = TFEM_BINARY, src = TFEM_SOURCE_DIR, work = TFEM_TEST_WORK_DIR;
+
+tfem_test::command_result sh(const std::string& cmd) { return tfem_test::run_command(cmd, src, work + "/cache"); }
+
+// One CSV line into fields; a field in double quotes may hold commas ("" is a quote).
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+using row = std::map<std::string, std::string>;
+std::vector<row> read_rows(const std::string& path) {
+  std::istringstream in(tfem_test::read_file(path));
+  std::string line;
+  std::getline(in, line);
+  const auto header = fields(line);
+  std::vector<row> rows;
+  while (std::getline(in, line)) {
+    const auto cells = fields(line);
+    EXPECT_EQ(cells.size(), header.size()) << line;
+    row r;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+double number(const row& r, const std::string& column) {
+  const auto it = r.find(column);
+  if (it == r.end() || it->second.empty()) return NAN;
+  return std::stod(it->second);
+}
+
+// The harmonic oscillator's flow is a rotation, and so is each midpoint step of it: the
+// distance of two trajectories is constant, the exponent 0. With h = 1/8 and tau = 1 every
+// node time and step is exact in binary, so the only error is the rounding of the offset
+// z + d0 u and of the difference at each segment's end, about eps |z| / d0 = 4.4e-8 in
+// log(d / d0) at |z| = 2 per segment: 64 segments over T = 64 give |FTLI| <= 4.4e-8 even if
+// every rounding went the same way (measured: 1e-9).
+TEST(Ensemble, HarmonicOscillatorIndicatorIsZero) {
+  const std::string dir = work + "/oscillator";
+  const auto r = sh(tfem + " ensemble tests/ensemble/harmonic_oscillator.toml --grid q=-2:2:5,p=-1:1:2 --h 0.125 --T 64 "
+                           "--lyapunov-tau 1 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ensemble of 10 members (q, p from --grid), 0 failed"), std::string::npos) << r.out;
+  const auto rows = read_rows(dir + "/ensemble.csv");
+  ASSERT_EQ(rows.size(), 10u);
+  for (const auto& m : rows) {
+    EXPECT_EQ(m.at("status"), "ok");
+    EXPECT_EQ(m.at("steps"), "512");
+    EXPECT_LE(std::fabs(number(m, "ftli")), 4.4e-8) << m.at("q") << " " << m.at("p");
+  }
+  // The first name varies slowest: (q, p) = (-2, -1), (-2, 1), (-1, -1), ...
+  EXPECT_EQ(rows[1].at("q"), "-2");
+  EXPECT_EQ(rows[1].at("p"), "1");
+  EXPECT_EQ(rows[2].at("q"), "-1");
+  EXPECT_EQ(rows[2].at("p"), "-1");
+}
+
+// Henon-Heiles at the model's E0 = 1/8: the model's own start (q2 = 0.1) lies on an
+// invariant torus, where neighbours separate linearly in t and the FTLI is about
+// log(t) / T (measured 0.009, 0.005, 0.003 at T = 500, 1000, 2000); q2 = -0.2 (p1 from the
+// same formula, so H = 0.148) lies in the chaotic sea, FTLI 0.080, 0.090, 0.082 at the
+// same T: a positive exponent, not a transient. At T = 1000 the two differ by a factor 18;
+// the thresholds leave a factor 2 to each.
+TEST(Ensemble, ChaoticHenonHeilesOrbitHasAPositiveIndicator) {
+  const std::string dir = work + "/henon_heiles", samples = work + "/henon_heiles_samples.csv";
+  tfem_test::write_file(samples, "q2\n0.1\n-0.2\n");
+  const auto r = sh(tfem + " ensemble models/henon_heiles.toml --samples " + samples + " --T 1000 --quiet --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_rows(dir + "/ensemble.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_LT(number(rows[0], "ftli"), 0.01);
+  EXPECT_GT(number(rows[0], "ftli"), 0.0);
+  EXPECT_GT(number(rows[1], "ftli"), 0.05);
+  // Energy-exact for a cubic H (gauss:2, cG(1)): the drift is round-off.
+  for (const auto& m : rows) EXPECT_LT(number(m, "relative_max_abs_dH"), 1e-13);
+}
+
+// Members run in any order on any thread; the file is written in member order from
+// results that depend on the member only.
+TEST(Ensemble, OneAndTwoThreadsWriteTheSameCsv) {
+  const std::string one = work + "/threads_1", two = work + "/threads_2";
+  for (const auto& [dir, threads] : {std::pair{one, "1"}, std::pair{two, "2"}}) {
+    const auto r = sh(tfem + " ensemble models/henon_heiles.toml --grid q2=-0.2:0.2:4,p2=-0.1:0.1:4 --T 100 --threads " +
+                      threads + " --out " + dir);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find(std::string("threads            ") + threads), std::string::npos) << r.out;
+  }
+  const std::string a = tfem_test::read_file(one + "/ensemble.csv"), b = tfem_test::read_file(two + "/ensemble.csv");
+  EXPECT_EQ(tfem_test::count_lines(a), 1 + 16);
+  EXPECT_EQ(a, b);
+}
+
+// A NaN initial value fails before any step, a start above the escape energy fails in
+// the iteration; each is reported in its row, the run goes on, and the exit status is 3.
+// The other members are, to the last digit, what `tfem run` gives for the same inputs.
+TEST(Ensemble, FailedMembersAreReportedAndTheOthersMatchSingleRuns) {
+  const std::string dir = work + "/faults", samples = work + "/faults_samples.csv";
+  tfem_test::write_file(samples, "# q2, p2 and the energy of the start\nq2,p2,E0\n0.1,0,0.125\nnan,0,0.125\n"
+                                 "0.3,0,0.1666666666666666\n-0.2,0.05,0.125\n");
+  const std::string scheme = " models/henon_heiles.toml --T 200 --quiet";
+  const auto r = sh(tfem + " ensemble" + scheme + " --samples " + samples + " --out " + dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("2 of 4 members failed"), std::string::npos) << r.out;
+  const auto rows = read_rows(dir + "/ensemble.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1].at("status"), "failed: initial value q2 = nan is not finite");
+  EXPECT_EQ(rows[1].at("steps"), "");
+  EXPECT_EQ(rows[2].at("status").rfind("failed: Newton did not converge at t = ", 0), 0u) << rows[2].at("status");
+  for (const int m : {0, 3}) {
+    const row& e = rows[std::size_t(m)];
+    EXPECT_EQ(e.at("status"), "ok");
+    const std::string single = work + "/faults_single_" + std::to_string(m);
+    const auto s = sh(tfem + " run" + scheme + " --set E0=" + e.at("E0") + " --initial q2=" + e.at("q2") +
+                      ",p2=" + e.at("p2") + " --out " + single);
+    ASSERT_EQ(s.code, 0) << s.out;
+    const auto j = nlohmann::json::parse(tfem_test::read_file(single + "/summary.json"));
+    EXPECT_EQ(number(e, "steps"), j["steps"].get<double>());
+    EXPECT_EQ(number(e, "H0"), j["H0"].get<double>());
+    EXPECT_EQ(number(e, "H_final"), j["H_final"].get<double>());
+    EXPECT_EQ(number(e, "max_abs_dH"), j["max_abs_dH"].get<double>());
+    EXPECT_EQ(number(e, "section_events"), j["events"]["section"].get<double>());
+    const std::string csv = tfem_test::read_file(single + "/trajectory.csv");
+    const auto last = fields(csv.substr(csv.rfind('\n', csv.size() - 2) + 1, csv.size() - csv.rfind('\n', csv.size() - 2) - 2));
+    ASSERT_EQ(last.size(), 6u);  // t, q1, q2, p1, p2, H
+    EXPECT_EQ(e.at("t_end"), last[0]);
+    EXPECT_EQ(e.at("q1_final"), last[1]);
+    EXPECT_EQ(e.at("q2_final"), last[2]);
+    EXPECT_EQ(e.at("p1_final"), last[3]);
+    EXPECT_EQ(e.at("p2_final"), last[4]);
+  }
+}
+
+}  // namespace
