@@ -279,16 +279,17 @@ int main(int argc, char** argv) {
   ens->add_option("model", model_path, "model file")->required();
   ens->add_option("--out", out_dir, "output directory for ensemble.csv (default: tfem-out/MODEL-ensemble)");
   add_scheme_options(ens);
-  std::string grid_text, samples_path, threads_text, lyapunov_tau_text, lyapunov_d0_text;
+  std::string grid_text, samples_path, threads_text;
+  double lyapunov_tau = NAN, lyapunov_d0 = NAN;
   ens->add_option("--grid", grid_text,
                   "NAME=FROM:TO:COUNT[,NAME=FROM:TO:COUNT...]: every combination of these parameters and "
                   "initial values (names as in the model file), the first varying slowest");
   ens->add_option("--samples", samples_path,
                   "FILE.csv: one member per row, a header row of parameter and state variable names");
   ens->add_option("--threads", threads_text, "threads (default: all cores)");
-  ens->add_option("--lyapunov-tau", lyapunov_tau_text,
+  ens->add_option("--lyapunov-tau", lyapunov_tau,
                   "segment length of the finite-time Lyapunov indicator (default 100 h; 0: none, half the work)");
-  ens->add_option("--lyapunov-d0", lyapunov_d0_text, "distance of the Lyapunov neighbour (default 1e-8)");
+  ens->add_option("--lyapunov-d0", lyapunov_d0, "distance of the Lyapunov neighbour (default 1e-8)");
 
   // compare: several schemes on one scene. The default (and `tfem run` without a model):
   // the paper's section 5.2 point, the double pendulum with the midpoint rule, 3-point
@@ -543,8 +544,15 @@ int main(int argc, char** argv) {
       if (!grid_text.empty()) args.insert(args.end(), {"--grid", grid_text});
       if (!samples_path.empty()) args.insert(args.end(), {"--samples", samples_path});
       if (ens->count("--threads")) args.insert(args.end(), {"--threads", threads_text});
-      if (ens->count("--lyapunov-tau")) args.insert(args.end(), {"--lyapunov-tau", lyapunov_tau_text});
-      if (ens->count("--lyapunov-d0")) args.insert(args.end(), {"--lyapunov-d0", lyapunov_d0_text});
+      char number[40];
+      if (ens->count("--lyapunov-tau")) {
+        std::snprintf(number, sizeof number, "%.17g", lyapunov_tau);
+        args.insert(args.end(), {"--lyapunov-tau", number});
+      }
+      if (ens->count("--lyapunov-d0")) {
+        std::snprintf(number, sizeof number, "%.17g", lyapunov_d0);
+        args.insert(args.end(), {"--lyapunov-d0", number});
+      }
     }
     if (quiet) args.push_back("--quiet");
     std::vector<char*> cargs;

@@ -154,7 +154,8 @@ std::vector<command_case> command_cases() {
 void check_command_case(const command_case& c) {
   ASSERT_FALSE(c.expect.empty()) << "command_lines.txt:" << c.line << ": no ' ==> <fragment>'";
   const std::string args = replace_all(c.args, "{work}", work);
-  const int timeout = args.rfind("run", 0) == 0 ? 300 : 20;
+  // The commands that may compile a runner first.
+  const int timeout = args.rfind("run", 0) == 0 || args.rfind("ensemble", 0) == 0 ? 300 : 20;
   const auto r = sh(args, timeout);
   const std::string what = "command_lines.txt:" + std::to_string(c.line) + ": " + args;
   if (!c.known_bug.empty()) {
