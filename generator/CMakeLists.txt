@@ -29,7 +29,8 @@ target_compile_options(tfem_generator PRIVATE -Wall -Wextra)
 target_compile_definitions(tfem_generator PUBLIC TFEM_GENERATOR_VERSION="${PROJECT_VERSION}")
 
 # Everything only the command line uses (the runner cache, compare, plot) is in cli/.
-add_executable(tfem cli/main.cpp cli/installation.cpp cli/build_cache.cpp cli/compare.cpp cli/plot.cpp)
+add_executable(tfem cli/main.cpp cli/installation.cpp cli/build_cache.cpp cli/compare.cpp cli/plot.cpp
+                    cli/ensemble_map.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -21,6 +21,7 @@
 
 #include "build_cache.hpp"
 #include "compare.hpp"
+#include "ensemble_map.hpp"
 #include "installation.hpp"
 #include "plot.hpp"
 
@@ -315,7 +316,10 @@ int main(int argc, char** argv) {
   std::string plot_dir;
   auto* plt = app.add_subcommand("plot", "PNGs of a run (coordinates, phase portrait, |H - H0|, invariants) with gnuplot");
   plt->add_option("dir", plot_dir, "the output folder of a tfem run (trajectory.csv)")->required();
-  std::string plot_section;
+  std::string plot_section, plot_map;
+  plt->add_option("--map", plot_map,
+                  "X:Y: map.png of a tfem ensemble folder: each member at its values of the input columns X and "
+                  "Y, coloured by its Lyapunov indicator (a chaos map)");
   plt->add_option("--section", plot_section,
                   "X:Y: the state variables of section.png, the points of events.csv (default: the last "
                   "coordinate and its momentum)");
@@ -398,7 +402,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*tab) return cmd_tableau(tk, tquad, json);
-    if (*plt) return plot_run(plot_dir, plot_section);
+    if (*plt) return plot_map.empty() ? plot_run(plot_dir, plot_section) : plot_ensemble_map(plot_dir, plot_map);
     // `tfem run` with no model at all: the default comparison (into tfem-out/double_pendulum).
     const bool default_scene = (*run || app.get_subcommands().empty()) && model_path.empty();
     if (*cmp || default_scene) {

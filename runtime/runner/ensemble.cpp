@@ -148,17 +148,20 @@ class member_progress {
   member_progress(std::size_t members, bool enabled)
       : members_(members), enabled_(enabled), terminal_(isatty(fileno(stderr))), start_(clock::now()),
         last_(start_) {}
-  void show(std::size_t done, std::size_t failed) {
+  void show(std::size_t done, std::size_t failed, bool last = false) {
     const auto now = clock::now();
     if (!enabled_ || now - start_ < std::chrono::seconds(1)) return;
-    if (shown_ && now - last_ < (terminal_ ? std::chrono::milliseconds(200) : std::chrono::seconds(10))) return;
+    if (shown_ && !last && now - last_ < (terminal_ ? std::chrono::milliseconds(200) : std::chrono::seconds(10)))
+      return;
+    if (last && !(shown_ && terminal_)) return;  // the count is complete: only a bar on the screen needs it
     shown_ = true;
     last_ = now;
     std::fprintf(stderr, "%stfem: ensemble: %zu of %zu members (%.0f%%), %zu failed, %.0f s%s", terminal_ ? "\r" : "",
                  done, members_, 100.0 * double(done) / double(members_), failed,
                  std::chrono::duration<double>(now - start_).count(), terminal_ ? "" : "\n");
   }
-  void finish() {
+  void finish(std::size_t failed) {
+    show(members_, failed, true);
     if (shown_ && terminal_) std::fputc('\n', stderr);
   }
 
@@ -221,7 +224,7 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
       progress.show(done.load(), failed.load());
   }
   for (auto& t : pool) t.join();
-  progress.finish();
+  progress.finish(failed.load());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_csv(path, d, members, results);
 
