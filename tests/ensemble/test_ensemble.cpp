@@ -165,3 +165,41 @@ TEST(Ensemble, FailedMembersAreReportedAndTheOthersMatchSingleRuns) {
 }
 
 }  // namespace
+
+namespace {
+
+// tfem plot --map: each member of a grid one pixel of map.png, its colour the ftli column.
+TEST(Ensemble, MapShowsEveryMembersIndicator) {
+  const std::string dir = work + "/map";
+  const auto r = sh(tfem + " ensemble models/henon_heiles.toml --grid q2=-0.2:0.2:3,p2=-0.1:0.1:2 --T 50 --quiet --out " +
+                    dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto p = sh(tfem + " plot " + dir + " --map q2:p2");
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("map.png (3 x 2 members"), std::string::npos) << p.out;
+  EXPECT_EQ(tfem_test::read_file(dir + "/map.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+  // map.dat: one scan line per p2, q2 fastest; the members in the grid's order are q2 slowest.
+  const auto rows = read_rows(dir + "/ensemble.csv");
+  std::istringstream dat(tfem_test::read_file(dir + "/map.dat"));
+  std::string line;
+  std::vector<std::vector<double>> points;
+  while (std::getline(dat, line))
+    if (!line.empty() && line[0] != '#') {
+      std::istringstream in(line);
+      double x, y, f;
+      in >> x >> y >> f;
+      points.push_back({x, y, f});
+    }
+  ASSERT_EQ(points.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const row& m = rows[(i % 3) * 2 + i / 3];
+    EXPECT_EQ(points[i][0], number(m, "q2"));
+    EXPECT_EQ(points[i][1], number(m, "p2"));
+    EXPECT_EQ(points[i][2], number(m, "ftli"));
+  }
+  const auto bad = sh(tfem + " plot " + dir + " --map q2:E0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--map: 'E0' is not an input column of"), std::string::npos) << bad.out;
+}
+
+}  // namespace
