@@ -59,7 +59,7 @@ member_result run_member(const scheme_runner& scheme, const scheme_description& 
                    " is not finite";
         return r;
       }
-    reference_recorder recorder(request.t0, settings.lyapunov.tau, d.state_names.size());
+    reference_recorder recorder(request.t0, settings.lyapunov.tau, !uniform_steps(request), d.state_names.size());
     r.outcome = scheme.run(request, recorder);
     r.ran = true;
     r.final_state = recorder.last_state();

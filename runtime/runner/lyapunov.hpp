@@ -22,24 +22,37 @@ struct lyapunov_settings {
   double d0 = 1e-8;  // the neighbour's distance (Euclidean, in z = (q, p)) at each segment's start
 };
 
-// The reference run's sink: its final state always; with tau > 0 also every node's time
-// and the state at the segment ends, the first node at or after t0 + j tau (j = 1, 2, ...).
+// Uniform steps h (integrate_const): a neighbour steps with the same h between the segment
+// ends; otherwise over the reference's own nodes, which the recorder then keeps.
+inline bool uniform_steps(const run_request& r) { return !r.adaptive && !r.reversible && !r.nodes; }
+
+// The reference run's sink: its final state always; with tau > 0 also the segment ends,
+// the first node at or after t0 + j tau (j = 1, 2, ...), with their state; and with
+// keep_times every node's time (for neighbours that step over the reference's own nodes:
+// 8 bytes a node; uniform steps need only the segment ends).
 class reference_recorder final : public node_sink {
  public:
-  reference_recorder(double t0, double tau, std::size_t n_state) : t0_(t0), tau_(tau), last_(n_state, NAN) {}
+  reference_recorder(double t0, double tau, bool keep_times, std::size_t n_state)
+      : t0_(t0), tau_(tau), keep_times_(keep_times), last_(n_state, NAN) {}
   void operator()(double t, const double* z, double H, const double* invariants) override;
   const std::vector<double>& last_state() const { return last_; }
+  double last_time() const { return t_last_; }
+  std::size_t nodes() const { return nodes_; }  // calls so far (the nodes, and a terminal event's point)
 
   struct boundary {
-    std::size_t node;  // index in times()
+    std::size_t node;  // index in the calls
+    double t;
     std::vector<double> z;
   };
-  const std::vector<double>& times() const { return times_; }
   const std::vector<boundary>& boundaries() const { return boundaries_; }  // the first node is one
+  const std::vector<double>& times() const { return times_; }              // with keep_times
 
  private:
   double t0_, tau_;
+  bool keep_times_;
   std::size_t segment_ = 0;  // index j of the last boundary recorded
+  std::size_t nodes_ = 0;
+  double t_last_ = NAN;
   std::vector<double> last_, times_;
   std::vector<boundary> boundaries_;
 };

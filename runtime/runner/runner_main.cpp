@@ -422,13 +422,14 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   app.add_option("--samples", samples_path,
                  "FILE.csv: an ensemble of one member per row (a header row of parameter and state names)");
   unsigned threads = 0;
-  app.add_option("--threads", threads, "with --grid or --samples: threads (default 0: all cores)");
+  auto* threads_option =
+      app.add_option("--threads", threads, "with --grid or --samples: threads (default 0: all cores)");
   double lyapunov_tau = NAN, lyapunov_d0 = 1e-8;
   auto* tau_option = app.add_option("--lyapunov-tau", lyapunov_tau,
                                     "with --grid or --samples: segment length of the Lyapunov indicator (default "
                                     "100 h; 0: none)");
-  app.add_option("--lyapunov-d0", lyapunov_d0, "with --grid or --samples: the neighbour's distance")
-      ->capture_default_str();
+  auto* d0_option = app.add_option("--lyapunov-d0", lyapunov_d0, "with --grid or --samples: the neighbour's distance")
+                        ->capture_default_str();
   std::string scan_text;
   app.add_option("--scan", scan_text,
                  "NAME=FROM:TO:COUNT: run COUNT equally spaced values of a parameter or an initial value with "
@@ -611,6 +612,8 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.extended_refinement = !no_refinement;
   request.dt_out = dt_out;
 
+  if (grid_text.empty() && samples_path.empty() && threads_option->count() + tau_option->count() + d0_option->count())
+    return error("--threads, --lyapunov-tau and --lyapunov-d0 need an ensemble (--grid or --samples)");
   if (!grid_text.empty() || !samples_path.empty()) {
     if (!grid_text.empty() && !samples_path.empty()) return error("--grid and --samples are mutually exclusive");
     if (!scan_text.empty()) return error("--scan is not allowed with --grid or --samples");
