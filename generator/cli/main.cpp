@@ -315,7 +315,8 @@ int main(int argc, char** argv) {
 
   std::string plot_dir;
   auto* plt = app.add_subcommand("plot", "PNGs of a run (coordinates, phase portrait, |H - H0|, invariants) with gnuplot");
-  plt->add_option("dir", plot_dir, "the output folder of a tfem run (trajectory.csv)")->required();
+  plt->add_option("dir", plot_dir, "the output folder of a tfem run (trajectory.csv), with --map of a tfem ensemble")
+      ->required();
   std::string plot_section, plot_map;
   plt->add_option("--map", plot_map,
                   "X:Y: map.png of a tfem ensemble folder: each member at its values of the input columns X and "
@@ -363,7 +364,8 @@ int main(int argc, char** argv) {
     // One line, like every other error (CLI11's own printer adds a second line).
     return fail(e.what());
   }
-  if (gen->count("--quadrature") + run->count("--quadrature") + ens->count("--quadrature") > 0) choice.quadrature_given = true;
+  if (gen->count("--quadrature") + run->count("--quadrature") + ens->count("--quadrature") > 0)
+    choice.quadrature_given = true;
   if (gen->count("--k") + run->count("--k") + ens->count("--k") > 0) {
     try {
       choice.k = parse_degree("--k", k_text);
@@ -402,7 +404,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*tab) return cmd_tableau(tk, tquad, json);
-    if (*plt) return plot_map.empty() ? plot_run(plot_dir, plot_section) : plot_ensemble_map(plot_dir, plot_map);
+    if (*plt) {
+      if (!plot_map.empty() && !plot_section.empty()) return fail("--map and --section are mutually exclusive");
+      return plot_map.empty() ? plot_run(plot_dir, plot_section) : plot_ensemble_map(plot_dir, plot_map);
+    }
     // `tfem run` with no model at all: the default comparison (into tfem-out/double_pendulum).
     const bool default_scene = (*run || app.get_subcommands().empty()) && model_path.empty();
     if (*cmp || default_scene) {
