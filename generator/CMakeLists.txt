@@ -30,7 +30,7 @@ target_compile_definitions(tfem_generator PUBLIC TFEM_GENERATOR_VERSION="${PROJE
 
 # Everything only the command line uses (the runner cache, compare, plot) is in cli/.
 add_executable(tfem cli/main.cpp cli/installation.cpp cli/build_cache.cpp cli/compare.cpp cli/plot.cpp
-                    cli/ensemble_map.cpp)
+                    cli/ensemble_map.cpp cli/ensemble_sections.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

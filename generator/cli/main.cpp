@@ -22,6 +22,7 @@
 #include "build_cache.hpp"
 #include "compare.hpp"
 #include "ensemble_map.hpp"
+#include "ensemble_sections.hpp"
 #include "installation.hpp"
 #include "plot.hpp"
 
@@ -291,6 +292,9 @@ int main(int argc, char** argv) {
   ens->add_option("--lyapunov-tau", lyapunov_tau,
                   "segment length of the finite-time Lyapunov indicator (default 100 h; 0: none, half the work)");
   ens->add_option("--lyapunov-d0", lyapunov_d0, "distance of the Lyapunov neighbour (default 1e-8)");
+  bool ensemble_events = false;
+  ens->add_flag("--events", ensemble_events,
+                "also events.csv: every member's [events] (e.g. Poincare sections; tfem plot DIR --section X:Y)");
 
   // compare: several schemes on one scene. The default (and `tfem run` without a model):
   // the paper's section 5.2 point, the double pendulum with the midpoint rule, 3-point
@@ -406,7 +410,12 @@ int main(int argc, char** argv) {
     if (*tab) return cmd_tableau(tk, tquad, json);
     if (*plt) {
       if (!plot_map.empty() && !plot_section.empty()) return fail("--map and --section are mutually exclusive");
-      return plot_map.empty() ? plot_run(plot_dir, plot_section) : plot_ensemble_map(plot_dir, plot_map);
+      if (!plot_map.empty()) return plot_ensemble_map(plot_dir, plot_map);
+      // A tfem ensemble folder: the sections of its members' events.
+      const std::filesystem::path folder(plot_dir);
+      if (std::filesystem::exists(folder / "ensemble.csv") && !std::filesystem::exists(folder / "trajectory.csv"))
+        return plot_ensemble_sections(plot_dir, plot_section);
+      return plot_run(plot_dir, plot_section);
     }
     // `tfem run` with no model at all: the default comparison (into tfem-out/double_pendulum).
     const bool default_scene = (*run || app.get_subcommands().empty()) && model_path.empty();
@@ -553,6 +562,7 @@ int main(int argc, char** argv) {
       if (!grid_text.empty()) args.insert(args.end(), {"--grid", grid_text});
       if (!samples_path.empty()) args.insert(args.end(), {"--samples", samples_path});
       if (ens->count("--threads")) args.insert(args.end(), {"--threads", threads_text});
+      if (ensemble_events) args.push_back("--events");
       char number[40];
       if (ens->count("--lyapunov-tau")) {
         std::snprintf(number, sizeof number, "%.17g", lyapunov_tau);

@@ -25,12 +25,37 @@ namespace tfem::runner {
 
 namespace {
 
+struct located_event {
+  int index;  // in event_names
+  double t;
+  std::vector<double> z;  // from the element polynomial (tfem/events.hpp)
+};
+
 struct member_result {
   std::string status = "ok";  // else "failed: " and the reason
   bool ran = false;           // the reference run happened: outcome and final_state are its
   run_outcome outcome;
   std::vector<double> final_state;
   double ftli = NAN;
+  std::vector<located_event> events;  // with ensemble_settings::events
+};
+
+// The reference run's sink: the recorder's nodes, and the located events when asked for.
+class member_sink final : public node_sink {
+ public:
+  member_sink(reference_recorder& recorder, std::vector<located_event>* events, std::size_t n_state)
+      : recorder_(recorder), events_(events), n_state_(n_state) {}
+  void operator()(double t, const double* z, double H, const double* invariants) override {
+    recorder_(t, z, H, invariants);
+  }
+  void event(int index, double t, const double* z) override {
+    if (events_) events_->push_back({index, t, std::vector<double>(z, z + n_state_)});
+  }
+
+ private:
+  reference_recorder& recorder_;
+  std::vector<located_event>* events_;
+  std::size_t n_state_;
 };
 
 // One member: the base request with the member's parameters, the model's [initial] at
@@ -60,7 +85,8 @@ member_result run_member(const scheme_runner& scheme, const scheme_description& 
         return r;
       }
     reference_recorder recorder(request.t0, settings.lyapunov.tau, !uniform_steps(request), d.state_names.size());
-    r.outcome = scheme.run(request, recorder);
+    member_sink sink(recorder, settings.events ? &r.events : nullptr, d.state_names.size());
+    r.outcome = scheme.run(request, sink);
     r.ran = true;
     r.final_state = recorder.last_state();
     if (!r.outcome.result.ok()) {
@@ -140,6 +166,29 @@ void write_csv(const std::string& path, const scheme_description& d, const ensem
   if (std::fflush(f) != 0 || std::ferror(f)) throw std::runtime_error("writing " + path + " failed");
 }
 
+// events.csv: header member,<inputs>,event,t,<state names>; each member's events in time
+// order, the members in member order.
+void write_events_csv(const std::string& path, const scheme_description& d, const ensemble_members& members,
+                      const std::vector<member_result>& results) {
+  std::unique_ptr<std::FILE, file_closer> file(std::fopen(path.c_str(), "w"));
+  if (!file) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
+  std::FILE* f = file.get();
+  std::fputs("member", f);
+  for (const auto& c : members.columns) std::fprintf(f, ",%s", c.name.c_str());
+  std::fputs(",event,t", f);
+  for (const auto& n : d.state_names) std::fprintf(f, ",%s", n.c_str());
+  std::fputc('\n', f);
+  for (std::size_t m = 0; m < results.size(); ++m)
+    for (const auto& e : results[m].events) {
+      std::fprintf(f, "%zu", m + 1);
+      for (std::size_t c = 0; c < members.columns.size(); ++c) std::fprintf(f, ",%.17g", members.value(m, c));
+      std::fprintf(f, ",%s,%.17g", d.event_names[std::size_t(e.index)].c_str(), e.t);
+      for (double z : e.z) std::fprintf(f, ",%.17g", z);
+      std::fputc('\n', f);
+    }
+  if (std::fflush(f) != 0 || std::ferror(f)) throw std::runtime_error("writing " + path + " failed");
+}
+
 // Members done so far, on stderr: redrawn in place at most 5 times a second on a terminal,
 // a line every 10 s otherwise, nothing in the first second.
 class member_progress {
@@ -175,6 +224,8 @@ class member_progress {
 
 int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const run_request& base,
                  const ensemble_settings& settings) {
+  if (settings.events && d.event_names.empty())
+    throw std::runtime_error("--events: model '" + d.model_name + "' has no [events]");
   const ensemble_members members =
       settings.grid.empty() ? members_from_samples(settings.samples, d) : members_from_grid(settings.grid, d);
   namespace fs = std::filesystem;
@@ -227,6 +278,11 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   progress.finish(failed.load());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_csv(path, d, members, results);
+  const std::string events_path = (fs::path(settings.out) / "events.csv").string();
+  if (settings.events)
+    write_events_csv(events_path, d, members, results);
+  else
+    fs::remove(events_path);  // a stale one would look like this ensemble's
 
   if (!settings.quiet) {
     std::string inputs;
@@ -239,6 +295,7 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
     if (settings.lyapunov.tau > 0)
       std::printf("  Lyapunov           tau = %g, d0 = %g (ftli column)\n", settings.lyapunov.tau, settings.lyapunov.d0);
     std::printf("  wrote              %s\n", path.c_str());
+    if (settings.events) std::printf("                     %s\n", events_path.c_str());
   }
   if (failed.load() > 0) {
     std::fprintf(stderr, "tfem: ensemble: %zu of %zu members failed (the status column of %s says why)\n",

@@ -421,6 +421,9 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
                  "parameters and initial values; one row per member in DIR/ensemble.csv (no trajectory)");
   app.add_option("--samples", samples_path,
                  "FILE.csv: an ensemble of one member per row (a header row of parameter and state names)");
+  bool ensemble_events = false;
+  auto* events_option =
+      app.add_flag("--events", ensemble_events, "with --grid or --samples: every member's [events] in DIR/events.csv");
   unsigned threads = 0;
   auto* threads_option =
       app.add_option("--threads", threads, "with --grid or --samples: threads (default 0: all cores)");
@@ -612,8 +615,8 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.extended_refinement = !no_refinement;
   request.dt_out = dt_out;
 
-  if (grid_text.empty() && samples_path.empty() && threads_option->count() + tau_option->count() + d0_option->count())
-    return error("--threads, --lyapunov-tau and --lyapunov-d0 need an ensemble (--grid or --samples)");
+  if (grid_text.empty() && samples_path.empty() && threads_option->count() + tau_option->count() + d0_option->count() + events_option->count())
+    return error("--threads, --lyapunov-tau, --lyapunov-d0 and --events need an ensemble (--grid or --samples)");
   if (!grid_text.empty() || !samples_path.empty()) {
     if (!grid_text.empty() && !samples_path.empty()) return error("--grid and --samples are mutually exclusive");
     if (!scan_text.empty()) return error("--scan is not allowed with --grid or --samples");
@@ -625,6 +628,7 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
     settings.grid = grid_text;
     settings.samples = samples_path;
     settings.threads = threads;
+    settings.events = ensemble_events;
     settings.lyapunov.tau = tau_option->count() ? lyapunov_tau : 100.0 * h;
     settings.lyapunov.d0 = lyapunov_d0;
     if (!(std::isfinite(settings.lyapunov.tau) && settings.lyapunov.tau >= 0))

@@ -2,6 +2,7 @@
 // (runner_main.cpp) and the ensemble (ensemble*.cpp). Not part of the per-scheme compile.
 #pragma once
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <system_error>
@@ -30,8 +31,9 @@ inline std::string format_g(double x) {
   return buffer;
 }
 
-// %g: for messages.
+// %g: for messages (any NaN as "nan", not glibc's "-nan" for a negative one).
 inline std::string text_g(double x) {
+  if (std::isnan(x)) return "nan";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", x);
   return buffer;

@@ -203,3 +203,50 @@ TEST(Ensemble, MapShowsEveryMembersIndicator) {
 }
 
 }  // namespace
+
+namespace {
+
+// --events: every member's located events in events.csv, as many as its row counts;
+// tfem plot --section on the folder draws them, one panel per value of the first input.
+TEST(Ensemble, EventsOfEveryMemberAndTheirSections) {
+  const std::string dir = work + "/sections";
+  std::filesystem::remove_all(dir);
+  const auto r = sh(tfem + " ensemble models/henon_heiles.toml --grid E0=0.08:0.12:2,q2=0:0.1:2 --T 50 --events "
+                           "--lyapunov-tau 0 --quiet --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto rows = read_rows(dir + "/ensemble.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  std::istringstream events(tfem_test::read_file(dir + "/events.csv"));
+  std::string line;
+  std::getline(events, line);
+  EXPECT_EQ(line, "member,E0,q2,event,t,q1,q2,p1,p2");
+  std::vector<int> counted(4, 0);
+  double t_last = -1;
+  int member_last = 0;
+  while (std::getline(events, line)) {
+    const auto f = fields(line);
+    ASSERT_EQ(f.size(), 9u) << line;
+    const int m = std::stoi(f[0]);
+    ASSERT_GE(m, 1);
+    ASSERT_LE(m, 4);
+    ++counted[std::size_t(m - 1)];
+    EXPECT_EQ(f[1], rows[std::size_t(m - 1)].at("E0"));
+    EXPECT_EQ(f[3], "section");
+    EXPECT_NEAR(std::stod(f[5]), 0.0, 1e-10) << line;  // on the section q1 = 0
+    if (m == member_last) EXPECT_GT(std::stod(f[4]), t_last);  // in time order
+    EXPECT_GE(m, member_last);                                 // members in order
+    member_last = m;
+    t_last = std::stod(f[4]);
+  }
+  for (std::size_t m = 0; m < 4; ++m) {
+    EXPECT_GT(counted[m], 3);
+    EXPECT_EQ(double(counted[m]), number(rows[m], "section_events"));
+  }
+  EXPECT_EQ(rows[0].at("ftli"), "");  // --lyapunov-tau 0: none
+  const auto p = sh(tfem + " plot " + dir + " --section q2:p2");
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("sections.png (2 panels"), std::string::npos) << p.out;
+  EXPECT_EQ(tfem_test::read_file(dir + "/sections.png").substr(0, 4), "\x89PNG");
+}
+
+}  // namespace
