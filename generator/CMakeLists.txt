@@ -29,7 +29,8 @@ target_compile_options(tfem_generator PRIVATE -Wall -Wextra)
 target_compile_definitions(tfem_generator PUBLIC TFEM_GENERATOR_VERSION="${PROJECT_VERSION}")
 
 # Everything only the command line uses (the runner cache, compare, plot) is in cli/.
-add_executable(tfem cli/main.cpp cli/installation.cpp cli/build_cache.cpp cli/compare.cpp cli/plot.cpp)
+add_executable(tfem cli/main.cpp cli/installation.cpp cli/build_cache.cpp cli/compare.cpp cli/plot.cpp
+                    cli/ensemble_map.cpp cli/ensemble_sections.cpp)
 target_link_libraries(tfem PRIVATE tfem_generator nlohmann_json::nlohmann_json)
 target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -38,7 +39,8 @@ target_compile_definitions(tfem PRIVATE
   TFEM_SOURCE_RUNTIME_DIR="${PROJECT_SOURCE_DIR}/runtime"
   TFEM_EIGEN_INCLUDE_DIR="${EIGEN3_INCLUDE_DIR}"
   TFEM_RUNNER_LIBRARY="$<TARGET_FILE:tfem_runner>"
-  TFEM_RUNNER_LINK_FLAGS="${CMAKE_EXE_LINKER_FLAGS}"
+  # -pthread: the runner library's ensemble runs on std::threads.
+  TFEM_RUNNER_LINK_FLAGS="${CMAKE_EXE_LINKER_FLAGS} -pthread"
   TFEM_BINARY_DIR_FOR_PCH="${PROJECT_BINARY_DIR}"
   # An installed tfem finds its runtime, runner and models relative to its own place.
   TFEM_INSTALL_BINDIR="${CMAKE_INSTALL_BINDIR}"
