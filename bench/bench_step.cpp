@@ -6,6 +6,8 @@
 //   build/bench/bench_step --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <tfem/cg_stepper.hpp>
 
@@ -46,6 +48,9 @@ void one_step(benchmark::State& state) {
     ++steps;
     benchmark::DoNotOptimize(z.data());
   }
+  // For tools/bench_step_callgrind.sh: the steps of every run of this case (Google Benchmark
+  // runs a case several times with growing iteration counts), to divide instructions by.
+  if (std::getenv("TFEM_BENCH_STEP_COUNT")) std::fprintf(stderr, "tfem_steps %zu\n", steps);
   state.counters["newton_per_step"] = steps ? double(iterations) / double(steps) : 0.0;
   state.counters["h"] = h;
 }

@@ -105,7 +105,7 @@ struct scheme {
   }
 
   // H = T(p) + V(q): dH/dq (g[0..ndof)) reads only q = z[0..ndof), dH/dp (g[0..ndof)) only
-  // p = z[ndof..n_state), for the Gauss-Seidel sweep of the fixed point (gauss_seidel_map).
+  // p = z[ndof..n_state), for the Gauss-Seidel sweeps of the fixed point.
   static int gradient_q([[maybe_unused]] const parameters& P, const double* z, double* g) {
     const double q = z[0];
     g[0] = P.g * P.l * P.m * std::sin(q);

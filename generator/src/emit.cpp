@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
 #include <stdexcept>
 
 #include <tfem/stage_eigenstructure.hpp>
@@ -138,13 +139,17 @@ int header_writer::n_unknowns() const {
   return stage_count() * (eliminated() ? n_ : 2 * n_);
 }
 
-bool header_writer::gauss_seidel() const {
-  if (m_.natural() || !plan_.stage_unknowns || eliminated() || plan_.energy_correction) return false;
+bool header_writer::split_gradient() const {
+  if (m_.natural() || !plan_.stage_unknowns || eliminated()) return false;
   for (int i = 0; i < n_; ++i)
     for (int j = 0; j < n_; ++j)
       if (!m_.hess[i][n_ + j].is_zero()) return false;
   return true;
 }
+
+// The energy-corrected map has its own Gauss-Seidel order in the runtime
+// (forms::corrected_stage_gauss_seidel_map, chosen by tfem::has_split_gradient).
+bool header_writer::gauss_seidel() const { return split_gradient() && !plan_.energy_correction; }
 
 // Unknowns per state component: k nodal increments, or one stage increment per node of the
 // rule in the stage form (more than k only for discrete-gradient:N with N > k).
@@ -310,23 +315,30 @@ void header_writer::tables() {
   }
   const std::size_t nq = s_.rule.nodes.size();
   std::vector<std::vector<ex>> rows;
+  // The eliminated form's tables and E^-1 (exact), once for the Einv table and the
+  // multiplied-out map below.
+  std::optional<eliminated_tables> el;
+  GiNaC::matrix Ei;
   if (eliminated()) {
-    const auto el = eliminate(s_.element);
+    el = eliminate(s_.element);
+    Ei = exact_inverse(el->E_increments());
+  }
+  if (eliminated()) {
     std::vector<std::vector<ex>> E(k), G(k);
     std::vector<ex> gm1;
     for (int I = 0; I < k; ++I)
       for (int J = 1; J <= k; ++J) {
-        E[I].push_back(el.E(I, J));
-        G[I].push_back(el.G(I, J));
+        E[I].push_back(el->E(I, J));
+        G[I].push_back(el->G(I, J));
       }
-    for (int I = 0; I < k; ++I) gm1.push_back(el.g[I] - 1);
+    for (int I = 0; I < k; ++I) gm1.push_back(el->g[I] - 1);
     out_ << "  // Eliminated form, in increments Dq_J = q_J - q_1 (rows of E and G sum to zero):\n"
          << "  //   R_I = (1/h) M sum_J E_IJ Dq_J + e_I p_1 + h sum_l W_Il dV/dq(q(xi_l))   (Tables II-IV: R1, K1)\n"
          << "  //   p_J - p_1 = (1/h) M sum_L G_JL Dq_L + g1_J p_1                           (momentum updates)\n";
     table("E", "[k][k]", E);
     out_ << "  // Einv = E^-1 (exact rationals): the fixed-point map's S = h (E^-1 (x) M^-1).\n";
-    table("Einv", "[k][k]", rows_of(exact_inverse(el.E_increments())));
-    vector_table("e", "[k]", el.e);
+    table("Einv", "[k][k]", rows_of(Ei));
+    vector_table("e", "[k]", el->e);
     table("G", "[k][k]", G);
     vector_table("g1", "[k]", gm1);
   } else if (!plan_.stage_unknowns) {
@@ -393,13 +405,11 @@ void header_writer::tables() {
     // M^-1 dV/dq(q(xi_l)): the runtime prepares the first term and M^-1 once per step
     // (forms/eliminated_form.hpp), and each sweep costs the forces and one product per stage.
     // Each entry is exact (or 60 digits) before it is rounded once.
-    const auto el = eliminate(s_.element);
-    const GiNaC::matrix Ei = exact_inverse(el.E_increments());
     std::vector<ex> Ee(k);
     std::vector<std::vector<ex>> EW(k, std::vector<ex>(nq));
     for (int I = 0; I < k; ++I) {
       ex a = 0;
-      for (int J = 0; J < k; ++J) a += Ei(I, J) * el.e[J];
+      for (int J = 0; J < k; ++J) a += Ei(I, J) * el->e[J];
       Ee[I] = a.expand();
       for (std::size_t l = 0; l < nq; ++l) {
         ex b = 0;

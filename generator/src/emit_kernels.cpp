@@ -102,13 +102,13 @@ void header_writer::hamiltonian_functions() {
   out_ << "  template <class T = double>\n"
        << "  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {\n"
        << simple_function(m_.grad, gt, "T") << "    return 0;\n  }\n\n";
-  if (gauss_seidel()) {
+  if (split_gradient()) {
     // The two halves of grad H, each a function of one half of z only (H = T(p) + V(q)).
     const std::vector<ex> dq(m_.grad.begin(), m_.grad.begin() + n_), dp(m_.grad.begin() + n_, m_.grad.end());
     std::vector<std::string> gq(gt.begin(), gt.begin() + n_), gp;
     for (int i = 0; i < n_; ++i) gp.push_back("g[" + std::to_string(i) + "]");
     out_ << "  // H = T(p) + V(q): dH/dq (g[0..ndof)) reads only q = z[0..ndof), dH/dp (g[0..ndof)) only\n"
-         << "  // p = z[ndof..n_state), for the Gauss-Seidel sweep of the fixed point (gauss_seidel_map).\n";
+         << "  // p = z[ndof..n_state), for the Gauss-Seidel sweeps of the fixed point.\n";
     out_ << "  static int gradient_q([[maybe_unused]] const parameters& P, const double* z, double* g) {\n"
          << simple_function(dq, gq) << "    return 0;\n  }\n";
     out_ << "  static int gradient_p([[maybe_unused]] const parameters& P, const double* z, double* g) {\n"

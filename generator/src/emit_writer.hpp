@@ -86,8 +86,10 @@ class header_writer {
   }
   int n_unknowns() const;
   int stage_count() const;
-  // H = T(p) + V(q) in the stage form: the fixed point can sweep Gauss-Seidel style
-  // (gauss_seidel_map), with dH/dq and dH/dp as kernels of their own.
+  // H = T(p) + V(q) in the stage form: dH/dq and dH/dp as kernels of their own
+  // (gradient_q, gradient_p), for the fixed point's Gauss-Seidel sweeps.
+  bool split_gradient() const;
+  // ... and the uncorrected sweep as a member (gauss_seidel_map).
   bool gauss_seidel() const;
   // The tangent is assembled by loops (runtime/tfem/forms) instead of one assignment per entry.
   bool loop_tangent() const { return n_unknowns() > o_.max_unrolled_unknowns; }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cfloat>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <tfem/fixed_point.hpp>
@@ -316,6 +317,20 @@ class cg_stepper {
     return total;
   }
 
+  // The Gauss-Seidel sweep reads only the q stages (forms::stage_gauss_seidel_map): the
+  // increment of the q stages tells how far the iteration is (fixed_point_solve).
+  static double q_stage_increment(const unknowns_type& u, const unknowns_type& phi, double) {
+    // Comparisons, not std::fmax: that is a libm call per entry without -ffast-math. A NaN
+    // entry is caught by the whole residual's test in fixed_point_solve.
+    double c = 0.0;
+    for (int l = 0; l < Scheme::n_quad; ++l)
+      for (int i = 0; i < Scheme::ndof; ++i) {
+        const double d = std::fabs(u[l * n_state + i] - phi[l * n_state + i]);
+        c = d > c ? d : c;
+      }
+    return c;
+  }
+
   step_report solve_with(iteration_kind kind, const state_type& z1, double state_norm, double h, unknowns_type& x,
                          fixed_size_lu<n_unknowns>& lu, bool& have_lu, const fixed_point_control& control) {
     have_lu = false;
@@ -328,20 +343,34 @@ class cg_stepper {
         // would let each step's rounding of H (~eps |z| |grad H|) random-walk over the run.
         const state_type c = compensated_ ? compensation_ : state_type::Zero();
         const double H1 = energy_target_;
-        auto map = [&](const unknowns_type& u, unknowns_type& phi) {
-          return forms::corrected_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
-                                                                mu_, phi.data());
-        };
-        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+        if constexpr (has_split_gradient<Scheme>::value) {
+          auto map = [&](const unknowns_type& u, unknowns_type& phi) {
+            return forms::corrected_stage_gauss_seidel_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(),
+                                                                   h, mu_, phi.data());
+          };
+          // Round-off judged on the whole increment: the p stages' also shows whether mu has
+          // settled (with the q stages' alone, H drifted to 1.9e-12 over 2e4 random pendulum
+          // steps, tests/numerics/test_energy_exact.cpp, against 6.5e-15).
+          return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+        } else {
+          auto map = [&](const unknowns_type& u, unknowns_type& phi) {
+            return forms::corrected_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
+                                                                  mu_, phi.data());
+          };
+          return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+        }
       } else if constexpr (has_eliminated_products<Scheme>::value) {
         const forms::eliminated_prepared_map<Scheme> prepared(parameters_, z1.data(), h);
         auto map = [&](const unknowns_type& u, unknowns_type& phi) { return prepared(u.data(), phi.data()); };
         return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+      } else if constexpr (has_gauss_seidel_map<Scheme>::value) {
+        auto map = [&](const unknowns_type& u, unknowns_type& phi) {
+          return Scheme::gauss_seidel_map(parameters_, z1.data(), u.data(), h, phi.data());
+        };
+        return fixed_point_solve<n_unknowns>(x, state_norm, map, q_stage_increment, options_, control);
       } else if constexpr (supports_fixed_point<Scheme>()) {
         auto map = [&](const unknowns_type& u, unknowns_type& phi) {
-          if constexpr (has_gauss_seidel_map<Scheme>::value) {
-            return Scheme::gauss_seidel_map(parameters_, z1.data(), u.data(), h, phi.data());
-          } else if constexpr (has_fixed_point_map<Scheme>::value) {
+          if constexpr (has_fixed_point_map<Scheme>::value) {
             return Scheme::fixed_point_map(parameters_, z1.data(), u.data(), h, phi.data());
           } else {
             // R(x) = x - Phi(x) in these forms (scheme_traits.hpp).
@@ -405,12 +434,18 @@ class cg_stepper {
 
   // Continuing the previous element's polynomial z(alpha) = sum_I M_I(alpha) z_I (43) to
   // the new nodes, alpha_prev = 1 + (h / h_prev) alpha_J: error O(h^{k+1}).
-  void predict_by_extrapolation(const state_type& z1, double h, increments_type& d) const {
-    double M[n_nodes];
+  // The shape values depend on h / h_prev only, so they are kept while the ratio repeats
+  // (every step of a fixed-step run): k (k + 1) Horner evaluations of degree k saved per
+  // step (k = 2: 31 of a pendulum fixed-point step's ~1200 instructions, callgrind).
+  void predict_by_extrapolation(const state_type& z1, double h, increments_type& d) {
+    const double ratio = h / last_h_;
+    if (!(ratio == predictor_ratio_)) {
+      for (int J = 1; J < n_nodes; ++J) Scheme::shape(1.0 + ratio * Scheme::nodes[J], predictor_shape_[J - 1]);
+      predictor_ratio_ = ratio;
+    }
     for (int J = 1; J < n_nodes; ++J) {
-      Scheme::shape(1.0 + (h / last_h_) * Scheme::nodes[J], M);
       state_type zJ = state_type::Zero();
-      for (int I = 0; I < n_nodes; ++I) zJ += M[I] * element_.col(I);
+      for (int I = 0; I < n_nodes; ++I) zJ += predictor_shape_[J - 1][I] * element_.col(I);
       d.template segment<n_state>((J - 1) * n_state) = zJ - z1;
     }
   }
@@ -480,6 +515,9 @@ class cg_stepper {
   state_type last_end_ = state_type::Zero();
   state_type compensation_ = state_type::Zero();
   double last_h_ = 0.0;
+  // predict_by_extrapolation's shape values M_I(1 + ratio alpha_J) and their ratio (NaN: none).
+  double predictor_shape_[n_nodes - 1][n_nodes] = {};
+  double predictor_ratio_ = std::numeric_limits<double>::quiet_NaN();
   double last_t_ = 0.0;
   bool has_history_ = false;
   bool compensated_ = true;

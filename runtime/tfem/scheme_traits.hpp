@@ -39,6 +39,18 @@ struct has_gauss_seidel_map<S, std::void_t<decltype(S::gauss_seidel_map(
                                    std::declval<const typename S::parameters&>(), std::declval<const double*>(),
                                    std::declval<const double*>(), 0.0, std::declval<double*>()))>> : std::true_type {};
 
+// The two halves of grad H for H = T(p) + V(q): gradient_q reads only q, gradient_p only p
+// (emitted for separable stage forms, with or without the energy correction).
+template <class S, class = void>
+struct has_split_gradient : std::false_type {};
+template <class S>
+struct has_split_gradient<S, std::void_t<decltype(S::gradient_q(std::declval<const typename S::parameters&>(),
+                                                                std::declval<const double*>(),
+                                                                std::declval<double*>())),
+                                         decltype(S::gradient_p(std::declval<const typename S::parameters&>(),
+                                                                std::declval<const double*>(),
+                                                                std::declval<double*>()))>> : std::true_type {};
+
 // The eliminated form's map multiplied out (Einv_e, Einv_W): the fixed point then runs on
 // forms::eliminated_prepared_map, prepared once per step.
 template <class S, class = void>

@@ -115,7 +115,8 @@ TEST(Iteration, DiscreteGradientWithNPointsHasNStages) {
 }
 
 // The Gauss-Seidel sweep (split gradient kernels) only where H = T(p) + V(q) in the stage
-// form: not with a q-p coupling, not in the nodal form, not for the energy correction.
+// form: not with a q-p coupling, not in the nodal form, not for the energy correction (which
+// gets the split gradient only).
 TEST(Iteration, GaussSeidelSweepOnlyForSeparableStageForms) {
   auto gen = [](const std::string& hamiltonian, int k, const std::string& quadrature) {
     const std::string text = "name = \"m\"\nhamiltonian = \"" + hamiltonian +
@@ -131,7 +132,11 @@ TEST(Iteration, GaussSeidelSweepOnlyForSeparableStageForms) {
   EXPECT_TRUE(has(separable, "static int gradient_p("));
   EXPECT_FALSE(has(gen("p^2/2 - cos(q) + q*p/10", 2, "gauss:2"), "gauss_seidel_map"));
   EXPECT_FALSE(has(gen("p^2/2 - cos(q)", 2, "gauss:3"), "gauss_seidel_map"));            // nodal form
-  EXPECT_FALSE(has(gen("p^2/2 - cos(q)", 2, "discrete-gradient"), "gauss_seidel_map"));  // corrected
+  // The corrected map sweeps Gauss-Seidel style in the runtime, from the split gradient.
+  const std::string corrected = gen("p^2/2 - cos(q)", 2, "discrete-gradient");
+  EXPECT_FALSE(has(corrected, "gauss_seidel_map"));
+  EXPECT_TRUE(has(corrected, "static int gradient_q("));
+  EXPECT_FALSE(has(gen("p^2/2 - cos(q) + q*p/10", 2, "discrete-gradient"), "gradient_q("));
 }
 
 TEST(Iteration, AutomaticAndNewtonHeadersHaveEverything) {

@@ -156,4 +156,60 @@ TEST(EnergyExact, OnlyTheFixedPointIsOffered) {
   EXPECT_FALSE(tfem::cg_stepper<pendulum2>::supports(tfem::iteration_kind::simplified_newton));
 }
 
+// The same header with its split gradient hidden: the runtime falls back to the Jacobi-style
+// corrected map (a member of another signature hides the base's).
+template <class S>
+struct jacobi_corrected : S {
+  static void gradient_q() = delete;
+};
+
+struct sweep_run {
+  Eigen::Matrix<double, 2, 1> z;
+  long sweeps = 0;
+  double max_dH = 0, H0 = 0;
+  bool ok = true;
+};
+
+template <class S>
+sweep_run run_sweeps(double h, int n) {
+  tfem::cg_stepper<S> stepper;
+  typename tfem::cg_stepper<S>::state_type z;
+  S::initial_state(stepper.parameters(), z.data());
+  const double H0 = S::hamiltonian(stepper.parameters(), z.data());
+  sweep_run r;
+  r.H0 = H0;
+  for (int i = 0; i < n; ++i) {
+    const auto rep = stepper.do_step(z, i * h, h);
+    r.ok = r.ok && rep.status == tfem::newton_status::converged;
+    r.sweeps += rep.sweeps;
+    r.max_dH = std::fmax(r.max_dH, std::fabs(S::hamiltonian(stepper.parameters(), z.data()) - H0));
+  }
+  r.z = z;
+  return r;
+}
+
+// H = T(p) + V(q): the corrected map swept Gauss-Seidel style
+// (forms::corrected_stage_gauss_seidel_map) solves the same equations as the Jacobi-style
+// one, so both end on the same state (to the iteration's round-off: the bound 1e-12 of the
+// iterations' tests, tests/numerics/test_iterations.cpp) with the energy kept, in fewer
+// sweeps: measured 0.88 (h = 0.01) and 0.78 (h = 0.05); the bound 0.92 leaves room for another
+// machine's rounding; Jacobi sweeps again would give 1.
+TEST(EnergyExact, GaussSeidelCorrectedSweepSameStateFewerSweeps) {
+  static_assert(tfem::has_split_gradient<pendulum2>::value && !tfem::has_split_gradient<jacobi_corrected<pendulum2>>::value);
+  for (const double h : {0.01, 0.05}) {
+    const auto gs = run_sweeps<pendulum2>(h, 2000);
+    const auto jacobi = run_sweeps<jacobi_corrected<pendulum2>>(h, 2000);
+    ASSERT_TRUE(gs.ok && jacobi.ok) << "h = " << h;
+    const double distance = (gs.z - jacobi.z).lpNorm<Eigen::Infinity>() / jacobi.z.lpNorm<Eigen::Infinity>();
+    const double ratio = double(gs.sweeps) / double(jacobi.sweeps);
+    std::printf("h = %g: corrected sweeps per step Gauss-Seidel %.2f, Jacobi %.2f (ratio %.2f); states %.1e apart; "
+                "max |dH| %.1e and %.1e\n",
+                h, gs.sweeps / 2000.0, jacobi.sweeps / 2000.0, ratio, distance, gs.max_dH, jacobi.max_dH);
+    EXPECT_LE(distance, 1e-12) << "h = " << h;
+    EXPECT_LE(ratio, 0.92) << "h = " << h;
+    EXPECT_LE(gs.max_dH, bound(gs.H0)) << "h = " << h;
+    EXPECT_LE(jacobi.max_dH, bound(jacobi.H0)) << "h = " << h;
+  }
+}
+
 }  // namespace

@@ -131,8 +131,8 @@ struct jacobi_only : S {
 
 // H = T(p) + V(q): the Gauss-Seidel sweep reaches the same root (Newton's, to round-off)
 // in far fewer sweeps than the Jacobi-style map: measured on the pendulum, cG(2) gauss:2,
-// 2000 steps, 4.33 against 6.28 sweeps per step at h = 0.01 and 7.0 against 11.9 at h = 0.1
-// (tfem bench --only fixed-point). The bound 0.75 leaves room for a different machine's
+// 2000 steps, 3.65 against 6.28 sweeps per step at h = 0.01 and 6.34 against 11.86 at h = 0.1
+// (printed below). The bound 0.75 leaves room for a different machine's
 // rounding; a sweep that were Jacobi again would give 1.
 TEST(Iterations, GaussSeidelSweepNeedsFewerSweepsForTheSameRoot) {
   using S = tfem_generated::pendulum_k2_gauss_2::scheme;

@@ -1,4 +1,6 @@
-// Consistency of every committed generated stepper (all 18 headers of generated/manifest.txt).
+// Consistency of every committed generated stepper with a tangent (18 of the 20 headers of
+// generated/manifest.txt; the k = 2 discrete-gradient ones have none: their energy correction
+// is solved by the fixed point only).
 // For every header:
 //  1. residual_tangent returns the same R as residual (same code path, so to a few ulp);
 //  2. its K is the Jacobian dR/dd (dR/dx for the eliminated form), against central finite

@@ -40,6 +40,47 @@ constexpr double end_weight(int m) {
   return b;
 }
 
+// The scalar part of a sweep, shared by both sweep orders: given the uncorrected map phi0,
+// its derivative psi = d Phi / d mu and v = sum_m b_m grad H_m (the end-weighted stage
+// gradients), one Newton step on f(mu) = H(z_end(mu)) - H1 = 0 from the given mu, then
+// phi = phi0 + mu psi.
+template <class S>
+TFEM_FORMS_INLINE void corrected_map_finish(const typename S::parameters& P, const double* z1, const double* c,
+                                            double H1, const double* y, double h, const double* phi0,
+                                            const double* psi, const double* v, double& mu, double* phi) {
+  constexpr int ns = S::n_state, nu = S::n_unknowns;
+  // The end value for a given mu, with the sums of stage_nodes_from_unknowns.
+  auto defect = [&](double m_) {
+    double z_end[S::n_state];
+    for (int i = 0; i < ns; ++i) {
+      double d = 0.0;
+      for (int l = 0; l < S::n_quad; ++l) d += S::D[S::k - 1][l] * (phi0[l * ns + i] + m_ * psi[l * ns + i]);
+      z_end[i] = z1[i] + (d - c[i]);
+    }
+    return S::hamiltonian(P, z_end) - H1;
+  };
+  // Far from the stage values' fixed point the energy condition says nothing about mu (and
+  // a Newton step would throw it far off): update it only once the sweep changes the stages
+  // by less than 1e-3 of their size; before, mu stays.
+  double change = 0.0, size = 0.0;
+  for (int j = 0; j < nu; ++j) {
+    change = std::fmax(change, std::fabs(phi0[j] + mu * psi[j] - y[j]));
+    size = std::fmax(size, std::fabs(y[j]));
+  }
+  if (change <= 1e-3 * size) {
+    // df/dmu ~ grad H . dv with dv = d z_end / d mu = -h v and grad H at the end ~ v.
+    double dv2 = 0.0;
+    for (int i = 0; i < ns; ++i) dv2 += v[i] * v[i];
+    const double slope = -h * dv2;
+    // One Newton step on f with that slope per sweep: f is nearly linear in mu, and the
+    // sweeps that follow refine it with the stages (measured: the same energy to round-off
+    // as a secant iteration to convergence in every sweep, at a quarter of the H evaluations).
+    const double f = defect(mu);
+    if (std::isfinite(f) && slope != 0.0) mu -= f / slope;
+  }
+  for (int j = 0; j < nu; ++j) phi[j] = phi0[j] + mu * psi[j];
+}
+
 // One sweep: the gradients at y, one Newton step on f(mu) = 0 from the given mu, and
 // phi = Phi(y; mu). c is the stepper's compensation (cg_stepper's compensated summation
 // stores z_1 + (d_k - c)). Returns the first fault.
@@ -59,43 +100,70 @@ TFEM_FORMS_INLINE int corrected_stage_fixed_point_map(const typename S::paramete
       for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * G[m][i];
       psi[l * ns + i] = -h * s;
     }
-  // The end value for a given mu, with the sums of stage_nodes_from_unknowns.
-  auto defect = [&](double m_) {
-    double z_end[S::n_state];
-    for (int i = 0; i < ns; ++i) {
-      double d = 0.0;
-      for (int l = 0; l < S::n_quad; ++l) d += S::D[S::k - 1][l] * (phi0[l * ns + i] + m_ * psi[l * ns + i]);
-      z_end[i] = z1[i] + (d - c[i]);
-    }
-    return S::hamiltonian(P, z_end) - H1;
-  };
-  // df/dmu ~ grad H . dv with dv = d z_end / d mu = -h sum_m b_m grad H_m and grad H at the
-  // end ~ the weighted mean of the stage gradients, -dv / h.
-  double dv2 = 0.0;
+  double v[ns];
   for (int i = 0; i < ns; ++i) {
-    double v = 0.0;
-    for (int m = 0; m < S::n_quad; ++m) v += end_weight<S>(m) * G[m][i];
-    dv2 += v * v;
+    v[i] = 0.0;
+    for (int m = 0; m < S::n_quad; ++m) v[i] += end_weight<S>(m) * G[m][i];
   }
-  const double slope = -h * dv2;
-  // Far from the stage values' fixed point the energy condition says nothing about mu (and
-  // a Newton step would throw it far off): update it only once the sweep changes the stages
-  // by less than 1e-3 of their size; before, mu stays.
-  double change = 0.0, size = 0.0;
-  for (int j = 0; j < nu; ++j) {
-    change = std::fmax(change, std::fabs(phi0[j] + mu * psi[j] - y[j]));
-    size = std::fmax(size, std::fabs(y[j]));
+  corrected_map_finish<S>(P, z1, c, H1, y, h, phi0, psi, v, mu, phi);
+  return 0;
+}
+
+// The same map swept Gauss-Seidel style for H = T(p) + V(q) (the scheme's gradient_q reads
+// only q, gradient_p only p; stage_form.hpp has the uncorrected sweep). With
+// Jmat G = (dH/dp - mu dH/dq, -dH/dq - mu dH/dp), first the p stages from the current stages,
+//   Phi_p,l = -h sum_m a_lm (dH/dq(Q_m) + mu dH/dp(P_m)),
+// then the q stages from these new p stages P'_m = p_1 + Phi_p,m,
+//   Phi_q,l = h sum_m a_lm (dH/dp(P'_m) - mu dH/dq(Q_m)),
+// and the scalar step with the gradients (dH/dq(Q_m), dH/dp(P'_m)). The same fixed points as
+// corrected_stage_fixed_point_map, in fewer sweeps (pendulum k = 2, h = 0.05: 0.74 of them,
+// tests/numerics/test_energy_exact.cpp); k more evaluations of dH/dp per sweep than the
+// plain Gauss-Seidel sweep (for T = p' M^-1 p / 2, a product).
+template <class S>
+TFEM_FORMS_INLINE int corrected_stage_gauss_seidel_map(const typename S::parameters& P, const double* z1,
+                                                       const double* c, double H1, const double* y, double h,
+                                                       double& mu, double* phi) {
+  constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns, nq = S::n_quad;
+  double gq[nq][n], gp[nq][n];
+  for (int m = 0; m < nq; ++m) {
+    double zm[ns];
+    for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
+    if (const int fault = S::gradient_q(P, zm, gq[m])) return fault;
+    if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
   }
-  if (!(change <= 1e-3 * size)) {
-    for (int j = 0; j < nu; ++j) phi[j] = phi0[j] + mu * psi[j];
-    return 0;
+  double phi0[nu], psi[nu];
+  for (int l = 0; l < nq; ++l)
+    for (int i = 0; i < n; ++i) {
+      double sq = 0.0, sp = 0.0;
+      for (int m = 0; m < nq; ++m) {
+        sq += S::a[l][m] * gq[m][i];
+        sp += S::a[l][m] * gp[m][i];
+      }
+      phi0[l * ns + n + i] = -h * sq;
+      psi[l * ns + n + i] = -h * sp;
+      psi[l * ns + i] = -h * sq;
+    }
+  for (int m = 0; m < nq; ++m) {
+    double zm[ns];
+    for (int i = 0; i < n; ++i) zm[n + i] = z1[n + i] + (phi0[m * ns + n + i] + mu * psi[m * ns + n + i]);
+    if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
   }
-  // One Newton step on f with that slope per sweep: f is nearly linear in mu, and the
-  // sweeps that follow refine it with the stages (measured: the same energy to round-off
-  // as a secant iteration to convergence in every sweep, at a quarter of the H evaluations).
-  const double f = defect(mu);
-  if (std::isfinite(f) && slope != 0.0) mu -= f / slope;
-  for (int j = 0; j < nu; ++j) phi[j] = phi0[j] + mu * psi[j];
+  for (int l = 0; l < nq; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < nq; ++m) s += S::a[l][m] * gp[m][i];
+      phi0[l * ns + i] = h * s;
+    }
+  double v[ns];
+  for (int i = 0; i < n; ++i) {
+    double vq = 0.0, vp = 0.0;
+    for (int m = 0; m < nq; ++m) {
+      vq += end_weight<S>(m) * gq[m][i];
+      vp += end_weight<S>(m) * gp[m][i];
+    }
+    v[i] = vq, v[n + i] = vp;
+  }
+  corrected_map_finish<S>(P, z1, c, H1, y, h, phi0, psi, v, mu, phi);
   return 0;
 }
 
