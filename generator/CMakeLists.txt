@@ -47,6 +47,13 @@ target_compile_definitions(tfem PRIVATE
   TFEM_INSTALL_INCLUDEDIR="${CMAKE_INSTALL_INCLUDEDIR}"
   TFEM_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
   TFEM_INSTALL_DATADIR="${CMAKE_INSTALL_DATADIR}")
+# `tfem ensemble` under mpirun links its runner with the MPI variant of the runner library
+# (runtime/CMakeLists.txt); without MPI the path is empty and it says so.
+if(TARGET tfem_runner_mpi)
+  target_compile_definitions(tfem PRIVATE TFEM_RUNNER_MPI_LIBRARY="$<TARGET_FILE:tfem_runner_mpi>"
+                                          TFEM_RUNNER_MPI_LINK_FLAGS="${TFEM_RUNNER_MPI_LINK_FLAGS}")
+  add_dependencies(tfem tfem_runner_mpi)
+endif()
 add_executable(tfem::tfem ALIAS tfem)  # the name tfem_add_stepper() uses, here and installed
 install(TARGETS tfem EXPORT tfemTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `tfem run` links every runner it compiles with the runner library.

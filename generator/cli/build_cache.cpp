@@ -1,5 +1,6 @@
 #include "build_cache.hpp"
 
+#include "file_lock.hpp"
 #include "installation.hpp"
 
 #include <sys/wait.h>
@@ -23,6 +24,9 @@
 #endif
 #ifndef TFEM_RUNNER_LINK_FLAGS
 #define TFEM_RUNNER_LINK_FLAGS ""
+#endif
+#ifndef TFEM_RUNNER_MPI_LINK_FLAGS
+#define TFEM_RUNNER_MPI_LINK_FLAGS ""
 #endif
 
 namespace fs = std::filesystem;
@@ -165,6 +169,8 @@ fs::path precompiled_runtime(const std::string& cxx, const std::vector<std::stri
   const fs::path header = dir / "runner_pch.hpp";
   if (fs::exists(dir / "runner_pch.hpp.gch")) return header;
   fs::create_directories(dir);
+  const file_lock lock((dir / "lock").string());  // one compiler for P processes started at once
+  if (fs::exists(dir / "runner_pch.hpp.gch")) return header;
   if (!fs::exists(header)) {
     const std::string tmp_header = header.string() + ".tmp." + std::to_string(getpid());
     spit(tmp_header, slurp(runner_dir / "runner" / "runner_pch.hpp"));
@@ -227,13 +233,14 @@ bool portable_requested() {
 
 }  // namespace
 
-compiled_runner build_runner(const std::string& header_text, const std::string& ns, bool verbose) {
-  return build_runner_impl(&header_text, ns, verbose);
+compiled_runner build_runner(const std::string& header_text, const std::string& ns, bool verbose, bool mpi) {
+  return build_runner_impl(&header_text, ns, verbose, mpi);
 }
 
 std::string precompile_runtime(bool verbose) { return build_runner_impl(nullptr, "", verbose).executable; }
 
-compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& ns, bool verbose) {
+compiled_runner build_runner_impl(const std::string* header_text_or_null, const std::string& ns, bool verbose,
+                                  bool mpi) {
   const installation& at = this_installation();
   const fs::path& rt = at.runtime_include_dir;
   const fs::path& runner_dir = at.runner_source_dir;
@@ -267,10 +274,13 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   // (runner/scheme_main.cpp); the command line, CSV and JSON come from the runner library
   // built with tfem. The link flags are those tfem was built with (a sanitized build's
   // library needs the sanitizer runtimes).
-  const std::string library = at.runner_library.string();
+  if (mpi && at.runner_mpi_library.empty())
+    throw std::runtime_error("this tfem was built without MPI (CMake found none when it was configured: install "
+                             "libopenmpi-dev and openmpi-bin, configure and build again)");
+  const std::string library = (mpi ? at.runner_mpi_library : at.runner_library).string();
   std::vector<std::string> link = {library};
   {
-    std::istringstream words(TFEM_RUNNER_LINK_FLAGS);
+    std::istringstream words(std::string(TFEM_RUNNER_LINK_FLAGS) + " " + (mpi ? TFEM_RUNNER_MPI_LINK_FLAGS : ""));
     for (std::string w; words >> w;) link.push_back(w);
   }
   // Every runtime and runner source (sorted, so the key does not depend on directory
@@ -313,11 +323,21 @@ compiled_runner build_runner_impl(const std::string* header_text_or_null, const 
   compiled_runner r;
   r.executable = (dir / "runner").string();
   r.quadrature_name = quadrature_name;
+  // The code, not the library: an ensemble stopped under MPI can be resumed without it.
+  std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a(compiled_text + runtime_content)));
+  r.scheme_identity = key;
   if (fs::exists(r.executable)) {
     r.cached = true;
     return r;
   }
   fs::create_directories(dir);
+  // mpirun starts P processes at once, all after this entry: one compiles, the others wait
+  // here and then find the runner (the lock is released when this function returns).
+  const file_lock lock((dir / "lock").string());
+  if (fs::exists(r.executable)) {
+    r.cached = true;
+    return r;
+  }
   spit(dir / "scheme.hpp", compiled_text);
   if (verbose) {
     std::string shown;

@@ -12,6 +12,9 @@
 #ifndef TFEM_RUNNER_LIBRARY
 #define TFEM_RUNNER_LIBRARY "libtfem_runner.a"
 #endif
+#ifndef TFEM_RUNNER_MPI_LIBRARY
+#define TFEM_RUNNER_MPI_LIBRARY ""
+#endif
 #ifndef TFEM_INSTALL_BINDIR
 #define TFEM_INSTALL_BINDIR "bin"
 #endif
@@ -57,14 +60,18 @@ installation locate() {
     at.runtime_include_dir = prefix / TFEM_INSTALL_INCLUDEDIR;
     at.runner_source_dir = installed_runner;
     at.runner_library = prefix / TFEM_INSTALL_LIBDIR / "libtfem_runner.a";
+    if (*TFEM_RUNNER_MPI_LIBRARY && fs::exists(prefix / TFEM_INSTALL_LIBDIR / "libtfem_runner_mpi.a", ec))
+      at.runner_mpi_library = prefix / TFEM_INSTALL_LIBDIR / "libtfem_runner_mpi.a";
     at.models_dir = installed_runner / "models";
   } else {
     at.runtime_include_dir = at.runner_source_dir = TFEM_SOURCE_RUNTIME_DIR;
     at.runner_library = TFEM_RUNNER_LIBRARY;
+    at.runner_mpi_library = TFEM_RUNNER_MPI_LIBRARY;
     at.models_dir = fs::path(TFEM_SOURCE_DIR) / "models";
   }
   if (const char* e = std::getenv("TFEM_RUNTIME_DIR"); e && *e) at.runtime_include_dir = at.runner_source_dir = e;
   if (const char* e = std::getenv("TFEM_RUNNER_LIBRARY"); e && *e) at.runner_library = e;
+  if (const char* e = std::getenv("TFEM_RUNNER_MPI_LIBRARY"); e && *e) at.runner_mpi_library = e;
   return at;
 }
 

@@ -12,11 +12,12 @@ struct installation {
   std::filesystem::path runtime_include_dir;   // holds tfem/cg_stepper.hpp
   std::filesystem::path runner_source_dir;     // holds runner/scheme_main.cpp
   std::filesystem::path runner_library;        // libtfem_runner.a
+  std::filesystem::path runner_mpi_library;    // libtfem_runner_mpi.a; empty if tfem was built without MPI
   std::filesystem::path models_dir;            // the example models
 };
 
 // Decided once per process. $TFEM_RUNTIME_DIR (a folder with tfem/ and runner/, like the
-// source tree's runtime/) and $TFEM_RUNNER_LIBRARY override the runtime and the library.
+// source tree's runtime/) $TFEM_RUNNER_LIBRARY and $TFEM_RUNNER_MPI_LIBRARY override the runtime and the libraries.
 const installation& this_installation();
 
 }  // namespace tfem::cli

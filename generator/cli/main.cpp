@@ -1,6 +1,6 @@
 // tfem: model file -> generated cG(k) stepper -> run.
 //   tfem run [MODEL] [--k K] [--quadrature Q] [--h H] [--T T] [--out DIR]
-//   tfem ensemble MODEL --grid NAME=FROM:TO:COUNT,... | --samples FILE.csv [--threads N]
+//   [mpirun -np P] tfem ensemble MODEL --grid NAME=FROM:TO:COUNT,... | --samples FILE.csv [--threads N] [--resume]
 //   tfem gen MODEL [--k K] [--quadrature Q] -o FILE
 //   tfem tableau --k K --quadrature Q [--json]
 #include <unistd.h>
@@ -74,6 +74,14 @@ int parse_degree(const std::string& option, const std::string& text) {
   if (used == 0 || used != text.size() || value < -1000000 || value > 1000000)
     throw std::invalid_argument(option + ": the polynomial degree must be a whole number >= 1 (got '" + text + "')");
   return static_cast<int>(value);
+}
+
+// The variable that says this process was started by an MPI launcher (OpenMPI's mpirun,
+// MPICH's Hydra, a PMIx launcher such as srun), or "" if none is set.
+std::string mpi_launcher() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (const char* e = std::getenv(v); e && *e) return v;
+  return {};
 }
 
 int fail(const std::string& msg) {
@@ -292,6 +300,13 @@ int main(int argc, char** argv) {
   ens->add_option("--lyapunov-tau", lyapunov_tau,
                   "segment length of the finite-time Lyapunov indicator (default 100 h; 0: none, half the work)");
   ens->add_option("--lyapunov-d0", lyapunov_d0, "distance of the Lyapunov neighbour (default 1e-8)");
+  bool ensemble_resume = false, ensemble_mpi = false;
+  ens->add_flag("--resume", ensemble_resume,
+                "run only the members DIR/ensemble.journal lacks (an ensemble stopped early; the same command "
+                "and --out)");
+  ens->add_flag("--mpi", ensemble_mpi,
+                "run as one rank of an MPI job (the default when started by mpirun: OMPI_COMM_WORLD_SIZE, "
+                "PMI_SIZE or PMIX_RANK is set)");
   bool ensemble_events = false;
   ens->add_flag("--events", ensemble_events,
                 "also events.csv: every member's [events] (e.g. Poincare sections; tfem plot DIR --section X:Y)");
@@ -527,7 +542,15 @@ int main(int argc, char** argv) {
       if (used == 0 || used != threads_text.size() || n < 1 || n > 4096)
         return fail("--threads: expected a whole number from 1 to 4096, got '" + threads_text + "'");
     }
-    const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet);
+    const std::string launcher = *ens ? mpi_launcher() : std::string();
+    const bool mpi = *ens && (ensemble_mpi || !launcher.empty());
+    if (mpi && this_installation().runner_mpi_library.empty())
+      return fail("tfem ensemble: " + (launcher.empty() ? std::string("--mpi") : "started by mpirun (" + launcher + " is set)") +
+                  ", but this tfem was built without MPI (CMake found none when it was configured): install "
+                  "libopenmpi-dev and openmpi-bin, configure and build again, or run without mpirun");
+    // Under mpirun every rank gets here at once; build_runner compiles once for all of them
+    // (a lock on the cache entry), then each execs the runner, the MPI program.
+    const compiled_runner r = build_runner(g.header, g.namespace_name, !quiet, mpi);
     std::vector<std::string> args = {r.executable, "--h", std::to_string(0), "--T", "0", "--out", out_dir};
     args.insert(args.end(), {"--quadrature-name", r.quadrature_name});
     char buf[40];
@@ -563,6 +586,9 @@ int main(int argc, char** argv) {
       if (!samples_path.empty()) args.insert(args.end(), {"--samples", samples_path});
       if (ens->count("--threads")) args.insert(args.end(), {"--threads", threads_text});
       if (ensemble_events) args.push_back("--events");
+      if (ensemble_resume) args.push_back("--resume");
+      if (mpi) args.push_back("--mpi");
+      args.insert(args.end(), {"--scheme-id", r.scheme_identity});
       char number[40];
       if (ens->count("--lyapunov-tau")) {
         std::snprintf(number, sizeof number, "%.17g", lyapunov_tau);

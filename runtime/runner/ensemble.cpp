@@ -1,193 +1,33 @@
-// Running an ensemble on all local cores and writing ensemble.csv (ensemble.hpp).
+// Running an ensemble (ensemble.hpp): the members on this process's threads, or over the
+// ranks of an MPI job (ensemble_ranks.hpp); the coordinator (the one process, or rank 0)
+// appends every finished row to the journal and, once all are there, writes ensemble.csv.
 #include "ensemble.hpp"
 
 #include <unistd.h>  // isatty
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <chrono>
-#include <condition_variable>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
-#include <exception>
 #include <filesystem>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 #include <thread>
 
+#include "ensemble_journal.hpp"
 #include "ensemble_members.hpp"
-#include "runner_text.hpp"
+#include "ensemble_queue.hpp"
+#include "ensemble_ranks.hpp"
+#include "ensemble_rows.hpp"
 
 namespace tfem::runner {
 
 namespace {
-
-struct located_event {
-  int index;  // in event_names
-  double t;
-  std::vector<double> z;  // from the element polynomial (tfem/events.hpp)
-};
-
-struct member_result {
-  std::string status = "ok";  // else "failed: " and the reason
-  bool ran = false;           // the reference run happened: outcome and final_state are its
-  run_outcome outcome;
-  std::vector<double> final_state;
-  double ftli = NAN;
-  std::vector<located_event> events;  // with ensemble_settings::events
-};
-
-// The reference run's sink: the recorder's nodes, and the located events when asked for.
-class member_sink final : public node_sink {
- public:
-  member_sink(reference_recorder& recorder, std::vector<located_event>* events, std::size_t n_state)
-      : recorder_(recorder), events_(events), n_state_(n_state) {}
-  void operator()(double t, const double* z, double H, const double* invariants) override {
-    recorder_(t, z, H, invariants);
-  }
-  void event(int index, double t, const double* z) override {
-    if (events_) events_->push_back({index, t, std::vector<double>(z, z + n_state_)});
-  }
-
- private:
-  reference_recorder& recorder_;
-  std::vector<located_event>* events_;
-  std::size_t n_state_;
-};
-
-// One member: the base request with the member's parameters, the model's [initial] at
-// them, --initial, then the member's own initial values; the reference run, then the
-// Lyapunov neighbours. Never throws: whatever goes wrong is the member's status.
-member_result run_member(const scheme_runner& scheme, const scheme_description& d, const run_request& base,
-                         const ensemble_members& members, std::size_t m, const ensemble_settings& settings) {
-  member_result r;
-  try {
-    run_request request = base;
-    for (std::size_t c = 0; c < members.columns.size(); ++c)
-      if (members.columns[c].parameter) request.parameters[members.columns[c].index] = members.value(m, c);
-    for (std::size_t i = 0; i < request.parameters.size(); ++i)
-      if (!std::isfinite(request.parameters[i])) {
-        r.status = "failed: parameter " + d.parameter_names[i] + " = " + text_g(request.parameters[i]) +
-                   " is not finite";
-        return r;
-      }
-    request.initial_state = scheme.initial_state(request.parameters);
-    for (const auto& [i, v] : settings.initial) request.initial_state[i] = v;
-    for (std::size_t c = 0; c < members.columns.size(); ++c)
-      if (!members.columns[c].parameter) request.initial_state[members.columns[c].index] = members.value(m, c);
-    for (std::size_t i = 0; i < request.initial_state.size(); ++i)
-      if (!std::isfinite(request.initial_state[i])) {
-        r.status = "failed: initial value " + d.state_names[i] + " = " + text_g(request.initial_state[i]) +
-                   " is not finite";
-        return r;
-      }
-    reference_recorder recorder(request.t0, settings.lyapunov.tau, !uniform_steps(request), d.state_names.size());
-    member_sink sink(recorder, settings.events ? &r.events : nullptr, d.state_names.size());
-    r.outcome = scheme.run(request, sink);
-    r.ran = true;
-    r.final_state = recorder.last_state();
-    if (!r.outcome.result.ok()) {
-      r.status = "failed: " + r.outcome.result.message();
-      return r;
-    }
-    if (settings.lyapunov.tau > 0) {
-      const lyapunov_result l = finite_time_lyapunov(scheme, request, r.outcome, recorder, settings.lyapunov);
-      if (!l.failure.empty()) r.status = "failed: " + l.failure;
-      r.ftli = l.ftli;
-    }
-  } catch (const std::exception& e) {
-    r.status = std::string("failed: ") + e.what();
-  } catch (...) {
-    r.status = "failed: an unknown exception";
-  }
-  return r;
-}
-
-// A CSV field in double quotes, inner quotes doubled (RFC 4180).
-std::string quoted(const std::string& text) {
-  std::string q = "\"";
-  for (char ch : text) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return q + "\"";
-}
-
-struct file_closer {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
-// ensemble.csv: one row per member in member order, whatever the thread count; every
-// number %.17g; the cells of what a member did not compute are empty.
-void write_csv(const std::string& path, const scheme_description& d, const ensemble_members& members,
-               const std::vector<member_result>& results) {
-  std::unique_ptr<std::FILE, file_closer> file(std::fopen(path.c_str(), "w"));
-  if (!file) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
-  std::FILE* f = file.get();
-  std::fputs("member", f);
-  for (const auto& c : members.columns) std::fprintf(f, ",%s", c.name.c_str());
-  std::fputs(",status,steps,t_end,newton_iterations", f);
-  for (const auto& n : d.state_names) std::fprintf(f, ",%s_final", n.c_str());
-  std::fputs(",H0,H_final,max_abs_dH,relative_max_abs_dH", f);
-  for (const auto& n : d.invariant_names) std::fprintf(f, ",max_abs_d%s", n.c_str());
-  for (const auto& n : d.event_names) std::fprintf(f, ",%s_events", n.c_str());
-  std::fputs(",ftli\n", f);
-  auto number = [f](double x) { std::fprintf(f, ",%.17g", x); };
-  for (std::size_t m = 0; m < results.size(); ++m) {
-    const member_result& r = results[m];
-    std::fprintf(f, "%zu", m + 1);
-    for (std::size_t c = 0; c < members.columns.size(); ++c) number(members.value(m, c));
-    std::fprintf(f, ",%s", quoted(r.status).c_str());
-    const std::size_t empty_cells = 3 + d.state_names.size() + 4 + d.invariant_names.size() + d.event_names.size();
-    if (!r.ran) {
-      for (std::size_t i = 0; i < empty_cells; ++i) std::fputc(',', f);
-    } else {
-      const run_outcome& o = r.outcome;
-      std::fprintf(f, ",%zu", o.result.steps);
-      number(o.t_end);
-      std::fprintf(f, ",%zu", o.result.newton_iterations);
-      for (double z : r.final_state) number(z);
-      number(o.H0);
-      number(o.H_final);
-      number(o.max_abs_dH);
-      if (std::fabs(o.H0) >= tiny_energy)
-        number(o.max_abs_dH / std::fabs(o.H0));
-      else
-        std::fputc(',', f);
-      for (double dI : o.max_abs_dI) number(dI);
-      for (std::size_t count : o.event_counts) std::fprintf(f, ",%zu", count);
-    }
-    if (std::isfinite(r.ftli))
-      number(r.ftli);
-    else
-      std::fputc(',', f);
-    std::fputc('\n', f);
-  }
-  if (std::fflush(f) != 0 || std::ferror(f)) throw std::runtime_error("writing " + path + " failed");
-}
-
-// events.csv: header member,<inputs>,event,t,<state names>; each member's events in time
-// order, the members in member order.
-void write_events_csv(const std::string& path, const scheme_description& d, const ensemble_members& members,
-                      const std::vector<member_result>& results) {
-  std::unique_ptr<std::FILE, file_closer> file(std::fopen(path.c_str(), "w"));
-  if (!file) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
-  std::FILE* f = file.get();
-  std::fputs("member", f);
-  for (const auto& c : members.columns) std::fprintf(f, ",%s", c.name.c_str());
-  std::fputs(",event,t", f);
-  for (const auto& n : d.state_names) std::fprintf(f, ",%s", n.c_str());
-  std::fputc('\n', f);
-  for (std::size_t m = 0; m < results.size(); ++m)
-    for (const auto& e : results[m].events) {
-      std::fprintf(f, "%zu", m + 1);
-      for (std::size_t c = 0; c < members.columns.size(); ++c) std::fprintf(f, ",%.17g", members.value(m, c));
-      std::fprintf(f, ",%s,%.17g", d.event_names[std::size_t(e.index)].c_str(), e.t);
-      for (double z : e.z) std::fprintf(f, ",%.17g", z);
-      std::fputc('\n', f);
-    }
-  if (std::fflush(f) != 0 || std::ferror(f)) throw std::runtime_error("writing " + path + " failed");
-}
 
 // Members done so far, on stderr: redrawn in place at most 5 times a second on a terminal,
 // a line every 10 s otherwise, nothing in the first second.
@@ -220,45 +60,172 @@ class member_progress {
   clock::time_point start_, last_;
 };
 
+// SIGTERM (what mpirun sends the other ranks when one dies, and a batch system at its
+// time limit) and SIGINT make the coordinator name the members not computed and stop;
+// the handler only records the signal, the main loop (which looks every 50 ms) does the rest.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void record_stop_signal(int signal) { stop_signal = signal; }
+
+void catch_stop_signals() {
+  struct sigaction action;
+  std::memset(&action, 0, sizeof action);
+  action.sa_handler = record_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+// Member numbers (from 1) as ranges, "3, 5-9, 12", at most `limit` ranges and then how
+// many more; `count` gets the number of members listed.
+std::string missing_members(const std::vector<std::optional<member_row>>& rows, std::size_t& count,
+                            std::size_t limit = 20) {
+  std::string text;
+  std::size_t ranges = 0;
+  count = 0;
+  for (std::size_t m = 0; m < rows.size();) {
+    if (rows[m]) {
+      ++m;
+      continue;
+    }
+    std::size_t end = m;
+    while (end + 1 < rows.size() && !rows[end + 1]) ++end;
+    count += end - m + 1;
+    if (ranges++ < limit)
+      text += (text.empty() ? "" : ", ") + std::to_string(m + 1) + (end > m ? "-" + std::to_string(end + 1) : "");
+    m = end + 1;
+  }
+  if (ranges > limit) text += " and " + std::to_string(ranges - limit) + " more ranges";
+  return text;
+}
+
+[[noreturn]] void stop_incomplete(const std::string& why, const std::vector<std::optional<member_row>>& rows,
+                                  const std::string& journal) {
+  std::size_t missing = 0;
+  const std::string list = missing_members(rows, missing);
+  std::fprintf(stderr,
+               "tfem: ensemble: stopped (%s): %zu of %zu members not computed: %s; the %zu rows finished are in %s "
+               "(the same command with --resume computes the rest)\n",
+               why.c_str(), missing, rows.size(), list.c_str(), rows.size() - missing, journal.c_str());
+  std::fflush(stderr);
+  // Not returning: the member threads are still running, and their results are not wanted.
+  std::_Exit(ensemble_incomplete);
+}
+
+// For the tests of a lost process: TFEM_ENSEMBLE_TEST_KILL=R:M makes rank R (0 without MPI)
+// kill itself with SIGKILL once it has passed on M rows (the coordinator: to the journal).
+std::size_t test_kill_after(int rank) {
+  const char* e = std::getenv("TFEM_ENSEMBLE_TEST_KILL");
+  int r = -1;
+  unsigned long m = 0;
+  if (!e || std::sscanf(e, "%d:%lu", &r, &m) != 2 || r != rank) return 0;
+  return std::size_t(m);
+}
+
+std::string hex(std::uint64_t x) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(x));
+  return text;
+}
+
+// The members' names and values, hashed (64-bit FNV-1a over their bytes).
+std::string members_hash(const ensemble_members& members) {
+  std::uint64_t h = 14695981039346656037ull;
+  auto add = [&h](const void* data, std::size_t size) {
+    for (std::size_t i = 0; i < size; ++i) {
+      h ^= static_cast<const unsigned char*>(data)[i];
+      h *= 1099511628211ull;
+    }
+  };
+  for (const auto& c : members.columns) add(c.name.c_str(), c.name.size() + 1);
+  add(members.values.data(), members.values.size() * sizeof(double));
+  return hex(h);
+}
+
 }  // namespace
 
 int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const run_request& base,
                  const ensemble_settings& settings) {
   if (settings.events && d.event_names.empty())
     throw std::runtime_error("--events: model '" + d.model_name + "' has no [events]");
-  const ensemble_members members =
-      settings.grid.empty() ? members_from_samples(settings.samples, d) : members_from_grid(settings.grid, d);
+  // Declared first, so that MPI_Finalize comes after everything else has gone.
+  const std::unique_ptr<ensemble_ranks> ranks = settings.mpi ? join_mpi_job() : nullptr;
+  const int rank = ranks ? ranks->rank() : 0;
+  const bool coordinator = rank == 0;
   namespace fs = std::filesystem;
-  fs::create_directories(settings.out);
   const std::string path = (fs::path(settings.out) / "ensemble.csv").string();
-  const std::size_t n = members.size();
-  unsigned threads = settings.threads > 0 ? settings.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = unsigned(std::min<std::size_t>(threads, n));
+  const std::string events_path = (fs::path(settings.out) / "events.csv").string();
+  const std::string journal_path = (fs::path(settings.out) / "ensemble.journal").string();
 
-  // std::thread and an atomic counter rather than OpenMP: the runner library is linked into
-  // every runner `tfem run` compiles, with the link flags of tfem's own build
-  // (build_cache.cpp), and -fopenmp would put libgomp on that line for every scheme and in
-  // the installed tfem's; one fetch_add per member is all the dynamic scheduling members
-  // need (each costs milliseconds to seconds, chaotic ones more than regular ones); and
-  // ThreadSanitizer understands std::thread but not an uninstrumented libgomp.
+  // Every rank reads the members (the same command gives the same list); the coordinator
+  // alone has the rows, the journal and the members still to run. An error on any rank
+  // stops every rank before anything runs.
+  ensemble_members members;
+  std::vector<std::optional<member_row>> rows;
+  std::unique_ptr<ensemble_journal> journal;
+  std::vector<std::size_t> todo;
+  std::string error;
+  try {
+    members = settings.grid.empty() ? members_from_samples(settings.samples, d) : members_from_grid(settings.grid, d);
+    if (coordinator) {
+      fs::create_directories(settings.out);
+      rows.resize(members.size());
+      const ensemble_identity id{members.size(), members_hash(members), settings.scheme_identity, settings.options};
+      if (settings.resume) {
+        journal = std::make_unique<ensemble_journal>(journal_path, id, rows);
+      } else {
+        journal = std::make_unique<ensemble_journal>(journal_path, id);
+        fs::remove(path);  // a run stopped early must not leave an older ensemble.csv looking like its own
+      }
+      for (std::size_t m = 0; m < rows.size(); ++m)
+        if (!rows[m]) todo.push_back(m);
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (ranks && !ranks->all_ok(error.empty())) {
+    if (error.empty()) return 2;  // the rank that failed says why
+    throw std::runtime_error(rank > 0 ? "rank " + std::to_string(rank) + ": " + error : error);
+  }
+  if (!error.empty()) throw std::runtime_error(error);
+  const std::size_t n = members.size();
+
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = settings.threads > 0 ? settings.threads
+                                          : std::max(1u, cores / unsigned(ranks ? ranks->size_on_this_node() : 1));
+  threads = unsigned(std::min<std::size_t>(threads, coordinator && !ranks ? std::max<std::size_t>(1, todo.size()) : n));
+
+  std::size_t resumed = 0, done = 0, failed = 0;
+  for (const auto& r : rows)
+    if (r) {
+      ++resumed;
+      failed += r->failed ? 1 : 0;
+    }
+  done = resumed;
+  if (coordinator && settings.resume && !settings.quiet) {
+    std::size_t missing = 0;
+    const std::string list = missing_members(rows, missing);
+    std::fprintf(stderr, "tfem: ensemble: resuming %s: %zu of %zu members done, running the other %zu%s%s%s\n",
+                 journal_path.c_str(), resumed, n, missing, missing ? " (" : "", list.c_str(), missing ? ")" : "");
+  }
+
+  // std::thread and a queue rather than OpenMP: the runner library is linked into every
+  // runner `tfem run` compiles, with the link flags of tfem's own build (build_cache.cpp),
+  // and -fopenmp would put libgomp on that line for every scheme and in the installed
+  // tfem's; taking members one at a time from the queue is all the dynamic scheduling
+  // members need (each costs milliseconds to seconds, chaotic ones more than regular ones);
+  // and ThreadSanitizer understands std::thread but not an uninstrumented libgomp.
   // scheme.run() is const and keeps its state on the stack (stepper, monitors, sinks); the
   // runtime's only static, simplified_newton's eigenstructure table, is a const local
   // static (initialised once, thread-safe since C++11).
-  std::vector<member_result> results(n);
-  std::atomic<std::size_t> next{0}, done{0}, failed{0};
-  std::mutex mutex;
-  std::condition_variable all_done;
+  member_queue queue;
+  if (coordinator) {
+    queue.add(todo);
+    queue.close();
+  }
   auto work = [&] {
-    for (;;) {
-      const std::size_t m = next.fetch_add(1);
-      if (m >= n) return;
-      results[m] = run_member(scheme, d, base, members, m, settings);
-      if (results[m].status != "ok") failed.fetch_add(1);
-      if (done.fetch_add(1) + 1 == n) {
-        std::lock_guard<std::mutex> lock(mutex);
-        all_done.notify_all();
-      }
-    }
+    std::size_t m = 0;
+    while (queue.take(m))
+      queue.finish(run_member_row(scheme, d, base, members, m, settings.initial, settings.lyapunov, settings.events));
   };
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
@@ -267,39 +234,78 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   } catch (const std::system_error&) {
     // Fewer threads than asked (the system refused one): the ones started do the work.
   }
-  if (pool.empty()) work();
-  member_progress progress(n, !settings.quiet);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!all_done.wait_for(lock, std::chrono::milliseconds(200), [&] { return done.load() == n; }))
-      progress.show(done.load(), failed.load());
+  if (pool.empty()) throw std::runtime_error("cannot start a thread for the members");
+
+  // The main thread: rows to the journal (or to rank 0), MPI's messages, the progress
+  // count and the stop signals. Under MPI it looks every millisecond, so that a rank asking
+  // for members waits no longer than that.
+  const std::size_t kill_after = test_kill_after(rank);
+  std::size_t passed_on = 0;
+  member_progress progress(n, coordinator && !settings.quiet);
+  if (coordinator) catch_stop_signals();
+  const auto wait = std::chrono::milliseconds(ranks ? 1 : 50);
+  bool others_done = !ranks;
+  for (;;) {
+    std::vector<member_row> finished = queue.finished_rows(wait);
+    if (!coordinator) {
+      passed_on += finished.size();
+      if (ranks->work(queue, pool.size(), finished)) break;
+      if (kill_after && passed_on >= kill_after) std::raise(SIGKILL);
+      continue;
+    }
+    try {
+      if (ranks) others_done = ranks->serve(queue, finished);
+    } catch (const std::exception& e) {
+      stop_incomplete(e.what(), rows, journal_path);
+    }
+    for (auto& r : finished) {
+      journal->append(r);
+      failed += r.failed ? 1 : 0;
+      ++done;
+      const std::size_t m = r.member;
+      rows[m] = std::move(r);
+      if (kill_after && ++passed_on >= kill_after) std::raise(SIGKILL);
+    }
+    if (stop_signal) stop_incomplete(std::string("signal ") + std::to_string(int(stop_signal)), rows, journal_path);
+    if (done == n && others_done) break;
+    progress.show(done, failed);
   }
   for (auto& t : pool) t.join();
-  progress.finish(failed.load());
+  if (!coordinator) return 0;
+  progress.finish(failed);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_csv(path, d, members, results);
-  const std::string events_path = (fs::path(settings.out) / "events.csv").string();
+
+  std::vector<member_row> ordered;
+  ordered.reserve(n);
+  for (auto& r : rows) ordered.push_back(std::move(*r));
+  write_rows(path, ensemble_csv_header(d, members), ordered, &member_row::row);
   if (settings.events)
-    write_events_csv(events_path, d, members, results);
+    write_rows(events_path, events_csv_header(d, members), ordered, &member_row::events);
   else
     fs::remove(events_path);  // a stale one would look like this ensemble's
+  journal->remove();
 
   if (!settings.quiet) {
     std::string inputs;
     for (const auto& c : members.columns) inputs += (inputs.empty() ? "" : ", ") + c.name;
     std::printf("%s  cG(%d)  %s: ensemble of %zu members (%s from %s), %zu failed\n", d.model_name.c_str(), d.k,
                 d.quadrature_name.c_str(), n, inputs.c_str(),
-                settings.grid.empty() ? settings.samples.c_str() : "--grid", failed.load());
-    std::printf("  threads            %zu\n", pool.empty() ? std::size_t(1) : pool.size());
+                settings.grid.empty() ? settings.samples.c_str() : "--grid", failed);
+    if (resumed > 0) std::printf("  resumed            %zu members from the journal, ran %zu\n", resumed, n - resumed);
+    if (ranks)
+      std::printf("  ranks              %d (rank 0 handing out members in chunks)\n  threads            %zu on rank 0\n",
+                  ranks->size(), pool.size());
+    else
+      std::printf("  threads            %zu\n", pool.size());
     std::printf("  wall time          %.3f s\n", wall);
     if (settings.lyapunov.tau > 0)
       std::printf("  Lyapunov           tau = %g, d0 = %g (ftli column)\n", settings.lyapunov.tau, settings.lyapunov.d0);
     std::printf("  wrote              %s\n", path.c_str());
     if (settings.events) std::printf("                     %s\n", events_path.c_str());
   }
-  if (failed.load() > 0) {
-    std::fprintf(stderr, "tfem: ensemble: %zu of %zu members failed (the status column of %s says why)\n",
-                 failed.load(), n, path.c_str());
+  if (failed > 0) {
+    std::fprintf(stderr, "tfem: ensemble: %zu of %zu members failed (the status column of %s says why)\n", failed, n,
+                 path.c_str());
     return some_members_failed;
   }
   return 0;

@@ -369,6 +369,24 @@ int run_scan(const scheme_runner& scheme, const scheme_description& d, const run
   return 0;
 }
 
+// An ensemble's options for its journal: the command line without the program's path and
+// without what cannot change a row (the threads, ranks, output folder, --quiet, --resume), so
+// that the same ensemble resumed with other threads, with or without MPI, is still the same.
+std::string ensemble_options(int argc, char** argv) {
+  std::string options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--threads" || a == "--out" || a == "--scheme-id") {  // the scheme is a line of its own
+      ++i;
+      continue;
+    }
+    if (a == "--quiet" || a == "--resume" || a == "--mpi" || a.rfind("--threads=", 0) == 0 || a.rfind("--out=", 0) == 0)
+      continue;
+    options += (options.empty() ? "" : " ") + a;
+  }
+  return options;
+}
+
 }  // namespace
 
 int main(int argc, char** argv, const scheme_runner& scheme) {
@@ -433,6 +451,14 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
                                     "100 h; 0: none)");
   auto* d0_option = app.add_option("--lyapunov-d0", lyapunov_d0, "with --grid or --samples: the neighbour's distance")
                         ->capture_default_str();
+  bool resume = false, mpi = false;
+  auto* resume_option = app.add_flag(
+      "--resume", resume, "with --grid or --samples: run only the members DIR/ensemble.journal does not hold");
+  auto* mpi_option = app.add_flag("--mpi", mpi, "with --grid or --samples: one rank of an MPI job (runner built with MPI)");
+  std::string scheme_identity;
+  // tfem says what identifies the compiled scheme (its code, not the runner's MPI or not),
+  // for the journal of an ensemble.
+  app.add_option("--scheme-id", scheme_identity, "")->group("");
   std::string scan_text;
   app.add_option("--scan", scan_text,
                  "NAME=FROM:TO:COUNT: run COUNT equally spaced values of a parameter or an initial value with "
@@ -615,8 +641,11 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
   request.extended_refinement = !no_refinement;
   request.dt_out = dt_out;
 
-  if (grid_text.empty() && samples_path.empty() && threads_option->count() + tau_option->count() + d0_option->count() + events_option->count())
-    return error("--threads, --lyapunov-tau, --lyapunov-d0 and --events need an ensemble (--grid or --samples)");
+  if (grid_text.empty() && samples_path.empty() &&
+      threads_option->count() + tau_option->count() + d0_option->count() + events_option->count() +
+          resume_option->count() + mpi_option->count())
+    return error("--threads, --lyapunov-tau, --lyapunov-d0, --events, --resume and --mpi need an ensemble (--grid or "
+                 "--samples)");
   if (!grid_text.empty() || !samples_path.empty()) {
     if (!grid_text.empty() && !samples_path.empty()) return error("--grid and --samples are mutually exclusive");
     if (!scan_text.empty()) return error("--scan is not allowed with --grid or --samples");
@@ -637,6 +666,11 @@ int main(int argc, char** argv, const scheme_runner& scheme) {
       return error("--lyapunov-d0 must be a positive finite number, got " + text_g(lyapunov_d0));
     settings.out = out;
     settings.quiet = quiet;
+    settings.resume = resume;
+    settings.mpi = mpi;
+    settings.scheme_identity =
+        scheme_identity.empty() ? d.model_name + " cG(" + std::to_string(d.k) + ") " + d.quadrature_name : scheme_identity;
+    settings.options = ensemble_options(argc, argv);
     try {
       settings.initial = parse_assignments(initials, d.state_names, "--initial", "state variables");
       request.initial_state.clear();  // each member's own, from its parameters
