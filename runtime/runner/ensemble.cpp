@@ -167,12 +167,12 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   try {
     members = settings.grid.empty() ? members_from_samples(settings.samples, d) : members_from_grid(settings.grid, d);
     if (coordinator) {
-      fs::create_directories(settings.out);
       rows.resize(members.size());
       const ensemble_identity id{members.size(), members_hash(members), settings.scheme_identity, settings.options};
       if (settings.resume) {
         journal = std::make_unique<ensemble_journal>(journal_path, id, rows);
       } else {
+        fs::create_directories(settings.out);
         journal = std::make_unique<ensemble_journal>(journal_path, id);
         fs::remove(path);  // a run stopped early must not leave an older ensemble.csv looking like its own
       }
@@ -205,7 +205,7 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
     std::size_t missing = 0;
     const std::string list = missing_members(rows, missing);
     std::fprintf(stderr, "tfem: ensemble: resuming %s: %zu of %zu members done, running the other %zu%s%s%s\n",
-                 journal_path.c_str(), resumed, n, missing, missing ? " (" : "", list.c_str(), missing ? ")" : "");
+                 journal_path.c_str(), resumed, n, missing, missing ? " (members " : "", list.c_str(), missing ? ")" : "");
   }
 
   // std::thread and a queue rather than OpenMP: the runner library is linked into every
@@ -240,7 +240,7 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   // count and the stop signals. Under MPI it looks every millisecond, so that a rank asking
   // for members waits no longer than that.
   const std::size_t kill_after = test_kill_after(rank);
-  std::size_t passed_on = 0;
+  std::size_t passed_on = 0, ran_here = 0;  // ran_here: the coordinator's own threads
   member_progress progress(n, coordinator && !settings.quiet);
   if (coordinator) catch_stop_signals();
   const auto wait = std::chrono::milliseconds(ranks ? 1 : 50);
@@ -250,14 +250,17 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
     if (!coordinator) {
       passed_on += finished.size();
       if (ranks->work(queue, pool.size(), finished)) break;
-      if (kill_after && passed_on >= kill_after) std::raise(SIGKILL);
+      // Holding members of its own, so that the test sees them missing.
+      if (kill_after && passed_on >= kill_after && queue.queued() > 0) std::raise(SIGKILL);
       continue;
     }
+    const std::size_t own = finished.size();
     try {
       if (ranks) others_done = ranks->serve(queue, finished);
     } catch (const std::exception& e) {
       stop_incomplete(e.what(), rows, journal_path);
     }
+    ran_here += own;
     for (auto& r : finished) {
       journal->append(r);
       failed += r.failed ? 1 : 0;
@@ -293,8 +296,8 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
                 settings.grid.empty() ? settings.samples.c_str() : "--grid", failed);
     if (resumed > 0) std::printf("  resumed            %zu members from the journal, ran %zu\n", resumed, n - resumed);
     if (ranks)
-      std::printf("  ranks              %d (rank 0 handing out members in chunks)\n  threads            %zu on rank 0\n",
-                  ranks->size(), pool.size());
+      std::printf("  ranks              %d: rank 0 ran %zu members, the other ranks %zu\n  threads            %zu on rank 0\n",
+                  ranks->size(), ran_here, n - resumed - ran_here, pool.size());
     else
       std::printf("  threads            %zu\n", pool.size());
     std::printf("  wall time          %.3f s\n", wall);

@@ -13,55 +13,18 @@
 #include <vector>
 
 #include "../support/command.hpp"
+#include "ensemble_csv.hpp"
 
 namespace {
+
+using tfem_test::fields;
+using tfem_test::number;
+using tfem_test::read_rows;
+using tfem_test::row;
 
 const std::string tfem = TFEM_BINARY, src = TFEM_SOURCE_DIR, work = TFEM_TEST_WORK_DIR;
 
 tfem_test::command_result sh(const std::string& cmd) { return tfem_test::run_command(cmd, src, work + "/cache"); }
-
-// One CSV line into fields; a field in double quotes may hold commas ("" is a quote).
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-      out.back() += '"';
-      ++i;
-    } else if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      out.emplace_back();
-    } else {
-      out.back() += c;
-    }
-  }
-  return out;
-}
-
-using row = std::map<std::string, std::string>;
-std::vector<row> read_rows(const std::string& path) {
-  std::istringstream in(tfem_test::read_file(path));
-  std::string line;
-  std::getline(in, line);
-  const auto header = fields(line);
-  std::vector<row> rows;
-  while (std::getline(in, line)) {
-    const auto cells = fields(line);
-    EXPECT_EQ(cells.size(), header.size()) << line;
-    row r;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-double number(const row& r, const std::string& column) {
-  const auto it = r.find(column);
-  if (it == r.end() || it->second.empty()) return NAN;
-  return std::stod(it->second);
-}
 
 // The harmonic oscillator's flow is a rotation, and so is each midpoint step of it: the
 // distance of two trajectories is constant, the exponent 0. With h = 1/8 and tau = 1 every
@@ -247,6 +210,77 @@ TEST(Ensemble, EventsOfEveryMemberAndTheirSections) {
   ASSERT_EQ(p.code, 0) << p.out;
   EXPECT_NE(p.out.find("sections.png (2 panels"), std::string::npos) << p.out;
   EXPECT_EQ(tfem_test::read_file(dir + "/sections.png").substr(0, 4), "\x89PNG");
+}
+
+}  // namespace
+
+namespace {
+
+// The journal's records: one line "row MEMBER FAILED BYTES BYTES" per finished member.
+int journal_rows(const std::string& path) {
+  std::istringstream in(tfem_test::read_file(path));
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) rows += line.rfind("row ", 0) == 0 ? 1 : 0;
+  return rows;
+}
+
+const std::string resumable = " ensemble models/henon_heiles.toml --grid q2=-0.2:0.2:6,p2=-0.1:0.1:4 --T 100";
+
+// A run killed with SIGKILL (nothing of it can react) after its 5th row: the journal holds
+// those 5 rows and no ensemble.csv is left; the same command with --resume runs the other
+// 19 only and writes the bytes an uninterrupted run writes.
+TEST(Ensemble, KilledRunResumesToTheSameBytes) {
+  const std::string whole = work + "/resume_whole", killed = work + "/resume_killed";
+  const auto w = sh(tfem + resumable + " --threads 2 --quiet --out " + whole);
+  ASSERT_EQ(w.code, 0) << w.out;
+  std::filesystem::remove_all(killed);
+  const auto k = sh("TFEM_ENSEMBLE_TEST_KILL=0:5 " + tfem + resumable + " --threads 2 --quiet --out " + killed);
+  EXPECT_EQ(k.code, 128 + 9) << k.out;  // SIGKILL
+  EXPECT_FALSE(std::filesystem::exists(killed + "/ensemble.csv"));
+  EXPECT_EQ(journal_rows(killed + "/ensemble.journal"), 5);
+  const auto r = sh(tfem + resumable + " --threads 2 --resume --out " + killed);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("5 of 24 members done, running the other 19"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("resumed            5 members from the journal, ran 19"), std::string::npos) << r.out;
+  const std::string a = tfem_test::read_file(whole + "/ensemble.csv"), b = tfem_test::read_file(killed + "/ensemble.csv");
+  EXPECT_EQ(tfem_test::count_lines(a), 1 + 24);
+  EXPECT_EQ(a, b);
+  EXPECT_FALSE(std::filesystem::exists(killed + "/ensemble.journal"));  // complete: the journal goes
+  const auto rows = read_rows(killed + "/ensemble.csv");
+  ASSERT_EQ(rows.size(), 24u);
+  for (const auto& m : rows) {
+    EXPECT_EQ(m.at("status"), "ok");
+    EXPECT_EQ(m.at("steps"), "1000");
+    EXPECT_LT(number(m, "relative_max_abs_dH"), 1e-13);  // gauss:2 is energy-exact for the cubic H
+  }
+}
+
+// --resume of another command is an error that names the journal and what differs, and
+// leaves the journal as it was; without a journal there is nothing to resume.
+TEST(Ensemble, ResumeOfAnotherEnsembleIsAnError) {
+  const std::string dir = work + "/resume_mismatch";
+  std::filesystem::remove_all(dir);
+  const auto k = sh("TFEM_ENSEMBLE_TEST_KILL=0:3 " + tfem + resumable + " --threads 1 --quiet --out " + dir);
+  ASSERT_EQ(k.code, 128 + 9) << k.out;
+  const std::string journal = dir + "/ensemble.journal", before = tfem_test::read_file(journal);
+  const auto t = sh(tfem + " ensemble models/henon_heiles.toml --grid q2=-0.2:0.2:6,p2=-0.1:0.1:4 --T 50 --resume --out " +
+                    dir);
+  EXPECT_EQ(t.code, 2) << t.out;
+  EXPECT_NE(t.out.find("tfem: error: " + journal + ": --resume: not the same ensemble: the options differ (journal: '"),
+            std::string::npos)
+      << t.out;
+  const auto g = sh(tfem + " ensemble models/henon_heiles.toml --grid q2=-0.2:0.2:6,p2=-0.1:0.2:4 --T 100 --resume --out " +
+                    dir);
+  EXPECT_EQ(g.code, 2) << g.out;
+  EXPECT_NE(g.out.find("not the same ensemble: the members' values differ"), std::string::npos) << g.out;
+  const auto c = sh(tfem + " ensemble models/henon_heiles.toml --grid q2=-0.2:0.2:5,p2=-0.1:0.1:4 --T 100 --resume --out " +
+                    dir);
+  EXPECT_EQ(c.code, 2) << c.out;
+  EXPECT_NE(c.out.find("not the same ensemble: it has 24 members, this command 20"), std::string::npos) << c.out;
+  EXPECT_EQ(tfem_test::read_file(journal), before);
+  const auto none = sh(tfem + resumable + " --resume --out " + work + "/resume_nothing");
+  EXPECT_EQ(none.code, 2) << none.out;
+  EXPECT_NE(none.out.find("resume_nothing/ensemble.journal: --resume: cannot open"), std::string::npos) << none.out;
 }
 
 }  // namespace
