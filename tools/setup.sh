@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(g++ cmake make pkg-config
           libginac-dev libcln-dev libeigen3-dev libtoml11-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)
+          libgtest-dev libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox
+          libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

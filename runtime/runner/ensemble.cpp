@@ -245,29 +245,37 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   if (coordinator) catch_stop_signals();
   const auto wait = std::chrono::milliseconds(ranks ? 1 : 50);
   bool others_done = !ranks;
+  // Whatever goes wrong here (a lost rank, a journal that cannot be written) ends the
+  // process at once: the member threads are still running and cannot be joined.
   for (;;) {
     std::vector<member_row> finished = queue.finished_rows(wait);
     if (!coordinator) {
       passed_on += finished.size();
-      if (ranks->work(queue, pool.size(), finished)) break;
+      try {
+        if (ranks->work(queue, pool.size(), finished)) break;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "tfem: ensemble: rank %d: %s\n", rank, e.what());
+        std::fflush(stderr);
+        std::_Exit(ensemble_incomplete);
+      }
       // Holding members of its own, so that the test sees them missing.
       if (kill_after && passed_on >= kill_after && queue.queued() > 0) std::raise(SIGKILL);
       continue;
     }
-    const std::size_t own = finished.size();
     try {
+      const std::size_t own = finished.size();
       if (ranks) others_done = ranks->serve(queue, finished);
+      ran_here += own;
+      for (auto& r : finished) {
+        journal->append(r);
+        failed += r.failed ? 1 : 0;
+        ++done;
+        const std::size_t m = r.member;
+        rows[m] = std::move(r);
+        if (kill_after && ++passed_on >= kill_after) std::raise(SIGKILL);
+      }
     } catch (const std::exception& e) {
       stop_incomplete(e.what(), rows, journal_path);
-    }
-    ran_here += own;
-    for (auto& r : finished) {
-      journal->append(r);
-      failed += r.failed ? 1 : 0;
-      ++done;
-      const std::size_t m = r.member;
-      rows[m] = std::move(r);
-      if (kill_after && ++passed_on >= kill_after) std::raise(SIGKILL);
     }
     if (stop_signal) stop_incomplete(std::string("signal ") + std::to_string(int(stop_signal)), rows, journal_path);
     if (done == n && others_done) break;

@@ -170,12 +170,14 @@ class mpi_job final : public ensemble_ranks {
     MPI_Request request;
   };
 
-  // Guided: a quarter of each rank-thread's share of what is left, at least 1 and at most
-  // 4 per thread of the asking rank, so that chunks shrink to single members at the end and
-  // a few expensive (chaotic) members cannot leave the other ranks idle for long.
+  // Guided scheduling: a quarter of one rank's share of what is left, at least 1 member
+  // and at most 64 per thread of the asking rank. Chunks
+  // shrink to single members at the end, so a few expensive (chaotic) members cannot leave
+  // the other ranks idle for long; early chunks are large, so that cheap members (well
+  // under a millisecond) are not held up by a round trip to rank 0 per few members.
   std::size_t chunk_size(std::size_t left, std::uint32_t threads) const {
     const std::size_t t = std::max<std::uint32_t>(1, threads);
-    return std::clamp<std::size_t>(left / (4 * std::size_t(size_) * t), 1, 4 * t);
+    return std::clamp<std::size_t>(left / (4 * std::size_t(size_)), 1, 64 * t);
   }
 
   std::string receive(const MPI_Status& status) {
