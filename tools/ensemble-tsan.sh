@@ -17,7 +17,8 @@ eigen=$(pkg-config --cflags-only-I eigen3 2> /dev/null || echo -I/usr/include/ei
 ${CXX:-g++} -std=c++17 -O1 -g -fsanitize=thread -DNDEBUG -I runtime $eigen -I "$scheme_dir" \
   -DTFEM_SCHEME_HEADER='"scheme.hpp"' -DTFEM_SCHEME=tfem_generated::cached::scheme \
   runtime/runner/scheme_main.cpp runtime/runner/runner_main.cpp runtime/runner/ensemble.cpp \
-  runtime/runner/ensemble_members.cpp runtime/runner/lyapunov.cpp -pthread -o "$scratch/runner"
+  runtime/runner/ensemble_members.cpp runtime/runner/ensemble_rows.cpp runtime/runner/ensemble_journal.cpp \
+  runtime/runner/ensemble_no_mpi.cpp runtime/runner/lyapunov.cpp -pthread -o "$scratch/runner"
 export TSAN_OPTIONS="halt_on_error=1"
 printf 'q2,p2,E0\n0.1,0,0.125\nnan,0,0.125\n0.3,0,0.1666666\n-0.2,0.05,0.125\n' > "$scratch/samples.csv"
 "$scratch/runner" --h 0.1 --T 100 --grid "q2=-0.2:0.4:6,p2=-0.1:0.1:4" --threads 2 --quiet --out "$scratch/grid"
