@@ -42,7 +42,14 @@ status=0
 # runs of the unsanitized stepper); the ensemble's threads and failed members, in the
 # sanitized runner library, are tested here by the other two.
 skip='^(ModelNames\.EmitterAndKeywordNamesAreOrdinaryNames|Plot\.WritesThePngsOfARun|Compare\.TableReferenceErrorAndEnergyPlot|RunInputs\.DtOutEvaluatesTheElementPolynomial|Ensemble\.HarmonicOscillatorIndicatorIsZero|Ensemble\.ChaoticHenonHeilesOrbitHasAPositiveIndicator)$'
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "$skip" || status=$?
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "$skip" -LE mpi || status=$?
+# The mpirun tests (label mpi) again without LeakSanitizer, every other check on: OpenMPI's
+# MPI_Init and MPI_Finalize leave about 120 kB in 3350 allocations per rank (libmpi,
+# libopen-pal and the components it loads and unloads again, so that most stacks end in
+# "<unknown module>" and no suppression can name them); measured, nothing else is reported.
+# The ensemble code they run is the objects the other ensemble tests check with leaks on.
+ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -L mpi || status=$?
 end=$(date +%s)
 echo "test-sanitized: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s"
 exit "$status"
