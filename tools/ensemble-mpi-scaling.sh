@@ -5,7 +5,8 @@
 # each: the ensemble's own wall time (its summary line: from the first member to the last
 # row, so without mpirun's start and the per-rank header generation), the whole command's
 # wall time, the speed-up of the ensemble's wall time over the reference, the CPU seconds
-# of all processes, and whether ensemble.csv is byte-identical to the reference's. The
+# of all processes, the 1-minute load average as the run started, and whether ensemble.csv
+# is byte-identical to the reference's. The
 # runners (with and without MPI) are compiled beforehand. The load average is printed first
 # and last: another process on the cores shows up as a smaller speed-up.
 #   bash tools/ensemble-mpi-scaling.sh [build/generator/tfem] [GRID_SIDE]
@@ -27,12 +28,13 @@ cmd=("$tfem" ensemble models/double_pendulum.toml --quadrature discrete-gradient
 cmd+=(--T 30)
 echo "double pendulum, cG(1) discrete-gradient, h = 0.02, T = 30, tau = 1, --grid $grid ($((side * side)) members), $(nproc) cores"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
-printf "%-16s %8s %8s %12s %9s %9s %s\n" "run" "ranks" "threads" "ensemble (s)" "speed-up" "all (s)" "CPU (s)  ensemble.csv"
+printf "%-16s %6s %8s %12s %9s %8s %8s %6s %s\n" "run" "ranks" "threads" "ensemble (s)" "speed-up" "all (s)" "CPU (s)" "load" "ensemble.csv"
 base=""
 run() {  # NAME RANKS THREADS COMMAND...
   local name=$1 ranks=$2 threads=$3
   shift 3
-  local start end
+  local start end load
+  load=$(cut -d' ' -f1 /proc/loadavg)  # the 1-minute load average as the run starts
   start=$(date +%s.%N)
   /usr/bin/time -f "%U %S" -o "$scratch/cpu-$name" "$@" --threads "$threads" --out "$scratch/$name" > "$scratch/out-$name" 2> /dev/null
   end=$(date +%s.%N)
@@ -41,8 +43,8 @@ run() {  # NAME RANKS THREADS COMMAND...
   cpu=$(awk '{print $1 + $2}' "$scratch/cpu-$name")
   [ -z "$base" ] && base=$wall
   same=$(cmp -s "$scratch/plain-1/ensemble.csv" "$scratch/$name/ensemble.csv" && echo "identical" || echo "DIFFERS")
-  printf "%-16s %8s %8s %12.2f %9.2f %9.2f %8.2f  %s\n" "$name" "$ranks" "$threads" "$wall" \
-    "$(echo "$base / $wall" | bc -l)" "$(echo "$end - $start" | bc -l)" "$cpu" "$same"
+  printf "%-16s %6s %8s %12.2f %9.2f %8.2f %8.2f %6s %s\n" "$name" "$ranks" "$threads" "$wall" \
+    "$(echo "$base / $wall" | bc -l)" "$(echo "$end - $start" | bc -l)" "$cpu" "$load" "$same"
 }
 run plain-1 "-" 1 "${cmd[@]}"
 for ranks in 1 2; do
