@@ -237,13 +237,13 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   if (pool.empty()) throw std::runtime_error("cannot start a thread for the members");
 
   // The main thread: rows to the journal (or to rank 0), MPI's messages, the progress
-  // count and the stop signals. Under MPI it looks every millisecond, so that a rank asking
-  // for members waits no longer than that.
+  // count and the stop signals. With other ranks it looks every millisecond, so that a rank
+  // asking for members waits no longer than that; alone, every 50 ms (or when a row is done).
   const std::size_t kill_after = test_kill_after(rank);
   std::size_t passed_on = 0, ran_here = 0;  // ran_here: the coordinator's own threads
   member_progress progress(n, coordinator && !settings.quiet);
   if (coordinator) catch_stop_signals();
-  const auto wait = std::chrono::milliseconds(ranks ? 1 : 50);
+  const auto wait = std::chrono::milliseconds(ranks && ranks->size() > 1 ? 1 : 50);
   bool others_done = !ranks;
   // Whatever goes wrong here (a lost rank, a journal that cannot be written) ends the
   // process at once: the member threads are still running and cannot be joined.
