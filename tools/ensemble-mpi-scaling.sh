@@ -17,9 +17,11 @@ side=${2:-32}
 command -v mpirun > /dev/null || { echo "ensemble-mpi-scaling: no mpirun (apt-get install openmpi-bin)" >&2; exit 2; }
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
-# OpenMPI refuses root unless told twice; 2 ranks x 2 threads oversubscribe a 2-core machine.
+# OpenMPI refuses root unless told twice; 2 ranks x 2 threads oversubscribe a 2-core
+# machine; and by default it binds each rank to one core (for up to 2 ranks), where a
+# rank's 2 threads would share that core (measured: 1 rank x 2 threads 0.98x of 1 thread).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mpirun=(mpirun --oversubscribe)
+mpirun=(mpirun --oversubscribe --bind-to none)
 grid="q1=-3.14159:3.14159:$side,q2=-3.14159:3.14159:$side"
 cmd=("$tfem" ensemble models/double_pendulum.toml --quadrature discrete-gradient --h 0.02 --grid "$grid"
      --lyapunov-tau 1)

@@ -3,6 +3,7 @@
 // appends every finished row to the journal and, once all are there, writes ensemble.csv.
 #include "ensemble.hpp"
 
+#include <sched.h>   // sched_getaffinity
 #include <unistd.h>  // isatty
 
 #include <algorithm>
@@ -121,6 +122,15 @@ std::size_t test_kill_after(int rank) {
   return std::size_t(m);
 }
 
+// The CPUs of this process's affinity mask (what taskset or mpirun's binding allow), else
+// all the machine's.
+unsigned usable_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return unsigned(CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
 std::string hex(std::uint64_t x) {
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(x));
@@ -189,7 +199,17 @@ int run_ensemble(const scheme_runner& scheme, const scheme_description& d, const
   if (!error.empty()) throw std::runtime_error(error);
   const std::size_t n = members.size();
 
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  // The cores this process may run on: mpirun binds each rank to one core by default
+  // (for up to 2 ranks), and then a rank's threads would share that core.
+  const unsigned cores = usable_cores();
+  if (settings.threads > cores && !settings.quiet)
+    std::fprintf(stderr,
+                 "tfem: ensemble: %s%s--threads %u, but this process may run on %u core%s only%s\n",
+                 ranks ? "rank " : "", ranks ? (std::to_string(rank) + ": ").c_str() : "", settings.threads, cores,
+                 cores == 1 ? "" : "s",
+                 ranks ? " (mpirun binds each rank to a core by default: give mpirun --bind-to none, or "
+                         "--map-by slot:PE=N for N threads a rank)"
+                       : "");
   unsigned threads = settings.threads > 0 ? settings.threads
                                           : std::max(1u, cores / unsigned(ranks ? ranks->size_on_this_node() : 1));
   threads = unsigned(std::min<std::size_t>(threads, coordinator && !ranks ? std::max<std::size_t>(1, todo.size()) : n));
