@@ -80,6 +80,10 @@ struct sweep_options {
 // (whole steps, so every fixed-step method ends exactly on T).
 std::vector<long> step_counts(long n_min, long n_max, double ratio);
 
+// Geometric sequence of step sizes from `largest` down to `smallest`, divided by `ratio` each
+// time (first steps of time-symmetric runs).
+std::vector<double> geometric(double largest, double smallest, double ratio);
+
 // Tolerances 10^-from .. 10^-to, every `stride`-th exponent.
 std::vector<double> tolerances(int from, int to, int stride);
 

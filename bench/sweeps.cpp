@@ -14,6 +14,12 @@ std::vector<long> step_counts(long n_min, long n_max, double ratio) {
   return out;
 }
 
+std::vector<double> geometric(double largest, double smallest, double ratio) {
+  std::vector<double> out;
+  for (double h = largest; h >= smallest * 0.9999; h /= ratio) out.push_back(h);
+  return out;
+}
+
 std::vector<double> tolerances(int from, int to, int stride) {
   std::vector<double> out;
   for (int e = from; e <= to; e += stride) out.push_back(std::pow(10.0, -e));

@@ -8,6 +8,7 @@
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
 #include <tfem/integrate_adaptive.hpp>
+#include <tfem/integrate_reversible.hpp>
 
 #include "iterations.hpp"
 #include "study.hpp"
@@ -39,6 +40,20 @@ void require_same_initial_state(const Problem& problem) {
     }
 }
 
+// The counts every tfem task reports, from an integrate_* result.
+inline void record_counts(const tfem::integrate_result& r, run_outcome& o) {
+  o.ok = r.ok();
+  if (!o.ok) o.failure = r.message();
+  o.steps = long(r.steps);
+  o.newton_iterations = long(r.newton_iterations);
+  o.fixed_point_sweeps = long(result_sweeps(r));
+  double by_kind[4];
+  result_steps_by_kind(r, by_kind);
+  o.steps_fixed_point = long(by_kind[int(iteration::fixed_point)]);
+  o.steps_simplified_newton = long(by_kind[int(iteration::simplified_newton)]);
+  o.steps_newton = long(by_kind[int(iteration::newton)]);
+}
+
 template <class Scheme, class Problem>
 void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& counts, std::vector<task>& out,
                     const std::string& variant = "") {
@@ -61,17 +76,45 @@ void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& c
         if (monitor) o.energy_error = std::fmax(o.energy_error, std::fabs(problem.energy(x.data()) - H0));
       };
       const auto r = tfem::integrate_const(stepper, z, 0.0, T, h, observe);
-      o.ok = r.ok();
-      if (!o.ok) o.failure = r.message();
+      record_counts(r, o);
       o.z_end.assign(z.data(), z.data() + z.size());
-      o.steps = long(r.steps);
-      o.newton_iterations = long(r.newton_iterations);
-      o.fixed_point_sweeps = long(result_sweeps(r));
-      double by_kind[4];
-      result_steps_by_kind(r, by_kind);
-      o.steps_fixed_point = long(by_kind[int(iteration::fixed_point)]);
-      o.steps_simplified_newton = long(by_kind[int(iteration::simplified_newton)]);
-      o.steps_newton = long(by_kind[int(iteration::newton)]);
+      return o;
+    };
+    out.push_back(std::move(t));
+  }
+}
+
+// Time-symmetric steps (integrate_reversible.hpp): h proportional to the model's
+// [step_control] time_scale, one task per first step h0 (which fixes the constant of
+// proportionality, so the sweep over h0 is a sweep over step counts). Nothing is rejected and
+// no error is estimated: the steps cost what a fixed step costs, but they are small only
+// where the time scale is (Kepler: at the pericentre).
+template <class Scheme, class Problem>
+void add_tfem_reversible_tasks(const Problem& problem, const typename Scheme::parameters& P, double T,
+                               const std::vector<double>& first_steps, std::vector<task>& out) {
+  static_assert(2 * Scheme::ndof == Problem::n_state, "scheme and problem differ in size");
+  for (const double h0 : first_steps) {
+    char setting[32];
+    std::snprintf(setting, sizeof setting, "h0=%.4g", h0);
+    task t;
+    t.method = tfem_method_name<Scheme>("reversible steps");
+    t.setting = setting;
+    t.is_tfem = true;
+    t.run = [problem, P, T, h0](bool monitor) {
+      tfem::cg_stepper<Scheme> stepper(P);
+      typename tfem::cg_stepper<Scheme>::state_type z;
+      const auto z0 = problem.initial_state();
+      for (int i = 0; i < Problem::n_state; ++i) z[i] = z0[i];
+      run_outcome o;
+      const double H0 = problem.energy(z.data());
+      auto observe = [&](const auto& x, double) {
+        if (monitor) o.energy_error = std::fmax(o.energy_error, std::fabs(problem.energy(x.data()) - H0));
+      };
+      const auto r = tfem::integrate_reversible(stepper, z, 0.0, T, h0, observe);
+      record_counts(r, o);
+      o.z_end.assign(z.data(), z.data() + z.size());
+      o.h_min = r.h_min_used;
+      o.h_max = r.h_max_used;
       return o;
     };
     out.push_back(std::move(t));
@@ -103,20 +146,11 @@ void add_tfem_adaptive_tasks(const Problem& problem, const typename Scheme::para
         if (monitor) o.energy_error = std::fmax(o.energy_error, std::fabs(problem.energy(x.data()) - H0));
       };
       const auto r = tfem::integrate_adaptive(stepper, z, 0.0, T, 1e-3, tfem::step_tolerances{tol, tol}, observe);
-      o.ok = r.ok();
-      if (!o.ok) o.failure = r.message();
+      record_counts(r, o);
       o.z_end.assign(z.data(), z.data() + z.size());
-      o.steps = long(r.steps);
       o.rejected = long(r.rejected);
       o.h_min = r.h_min_used;
       o.h_max = r.h_max_used;
-      o.newton_iterations = long(r.newton_iterations);
-      o.fixed_point_sweeps = long(result_sweeps(r));
-      double by_kind[4];
-      result_steps_by_kind(r, by_kind);
-      o.steps_fixed_point = long(by_kind[int(iteration::fixed_point)]);
-      o.steps_simplified_newton = long(by_kind[int(iteration::simplified_newton)]);
-      o.steps_newton = long(by_kind[int(iteration::newton)]);
       return o;
     };
     out.push_back(std::move(t));
