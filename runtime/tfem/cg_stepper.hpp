@@ -343,19 +343,26 @@ class cg_stepper {
         // would let each step's rounding of H (~eps |z| |grad H|) random-walk over the run.
         const state_type c = compensated_ ? compensation_ : state_type::Zero();
         const double H1 = energy_target_;
+        forms::stage_slopes<Scheme> slopes;
         if constexpr (has_split_gradient<Scheme>::value) {
           auto map = [&](const unknowns_type& u, unknowns_type& phi) {
             return forms::corrected_stage_gauss_seidel_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(),
-                                                                   h, mu_, phi.data());
+                                                                   h, mu_, slopes, phi.data());
           };
-          // Round-off judged on the whole increment: the p stages' also shows whether mu has
-          // settled (with the q stages' alone, H drifted to 1.9e-12 over 2e4 random pendulum
-          // steps, tests/numerics/test_energy_exact.cpp, against 6.5e-15).
-          return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+          // Round-off judged on the q stages' increment, as for the plain Gauss-Seidel sweep,
+          // where mu follows the energy identity of the stages (k points, collocation: mu no
+          // longer disturbs their contraction). With N > k points mu takes a Newton step on
+          // H(z_end) per sweep, and the p stages' increment also shows whether it has settled:
+          // judged on the q stages alone, H drifted to 1.9e-11 over 2e4 random pendulum steps
+          // (tests/numerics/test_energy_exact.cpp), against 6.5e-15 on the whole increment.
+          if constexpr (Scheme::n_quad == Scheme::k)
+            return fixed_point_solve<n_unknowns>(x, state_norm, map, q_stage_increment, options_, control);
+          else
+            return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
         } else {
           auto map = [&](const unknowns_type& u, unknowns_type& phi) {
             return forms::corrected_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
-                                                                  mu_, phi.data());
+                                                                  mu_, slopes, phi.data());
           };
           return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
         }

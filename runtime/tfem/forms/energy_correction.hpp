@@ -15,14 +15,14 @@
 //
 // mu is solved inside the fixed-point iteration (no outer loop of full solves): the stage
 // map is linear in mu, Phi(Y; mu) = Phi_0(Y) + mu Psi(Y) with Psi_l = -h sum_m a_lm grad H_m,
-// so each sweep evaluates the k gradients once and then solves the scalar equation
+// so each sweep evaluates the k gradients once, updates mu with one evaluation of H, and
+// applies the map with it. With k points (collocation) mu comes from the energy identity of
+// the polynomial through the current stages (energy_identity_mu), which leaves the stages'
+// contraction that of plain Gauss collocation; with N > k points from one Newton step on
 //   f(mu) = H(z_end(mu)) - H(z_1) = 0,   z_end the end value the stepper will store,
-// by one Newton step per sweep from the previous sweep's mu, with the slope estimated from
-// the stage gradients (one evaluation of H per sweep; f is nearly linear since mu Psi is
-// tiny, and the next sweeps refine it). Then the sweeps contract as those of plain Gauss
-// collocation, and at the accepted iterate H(z_end) = H(z_1) holds in the computed values:
-// the energy of the stored states does not random-walk, each step's defect is the
-// rounding of one evaluation of H, not a sum of them.
+// from the previous sweep's mu (corrected_map_finish). Either way, at the accepted iterate
+// H(z_end) = H(z_1) holds in the computed values up to the rounding of H and of the last
+// increment: the energy of the stored states does not random-walk with a sum of roundings.
 #pragma once
 #include <cmath>
 
@@ -81,16 +81,83 @@ TFEM_FORMS_INLINE void corrected_map_finish(const typename S::parameters& P, con
   for (int j = 0; j < nu; ++j) phi[j] = phi0[j] + mu * psi[j];
 }
 
+// The slopes F_l that made the current stages, Y = h a F (collocation), kept from one sweep
+// of an element to the next: the energy identity below needs the polynomial's derivative at
+// the nodes, and for collocation that is the F of the previous sweep. Not valid before the
+// first sweep of an element (the predictor's stages come from another polynomial).
+template <class S>
+struct stage_slopes {
+  double F[S::n_unknowns];
+  bool valid = false;
+};
+
+// With k Gauss points (collocation), mu from the energy identity of the polynomial u through
+// the current stages Y = h a F (F the previous sweep's slopes): exactly,
+//   H(u(1)) - H_1 = h sum_l b_l grad H(u(xi_l)) . F_l + delta(u),
+// delta the rule's error on int grad H(u) . u' dt. The next sweep's slopes Jmat G_l - mu G_l
+// (G_l = grad H(u(xi_l))) give h sum b_l G_l . F_l = -mu h sum b_l |G_l|^2, so
+//   mu = delta / (h sum_l b_l |G_l|^2),   delta = H(u(1)) - H_1 - h sum_l b_l G_l . F_l,
+// makes the energy balance of the next polynomial vanish up to the change of delta between
+// the two polynomials. Why not a Newton step on H(z_end(mu)) - H_1 at the new stages
+// (corrected_map_finish, kept for N > k points): that defect carries the stages' whole
+// iteration error e (|grad H| e), so mu moved by ~ e / h every sweep and pushed an O(e)
+// error back into the stages; the increments then fell by 0.1-0.3 per sweep instead of the
+// plain Gauss sweep's ~0.01 (pendulum, k = 2, h = 0.1). delta is a quadrature error, whose
+// dependence on the stages is O(h^(2k)) small: mu now follows the stages without disturbing
+// their contraction. At the fixed point delta = H(z_end) - H_1 + mu h sum b |G|^2, so the
+// update leaves mu in place only where H(z_end) = H_1 in the computed values, as before.
+template <class S>
+TFEM_FORMS_INLINE void energy_identity_mu(const typename S::parameters& P, const double* z1, const double* c,
+                                          double H1, const double* y, double h, const double (*G)[S::n_state],
+                                          const stage_slopes<S>& slopes, double& mu) {
+  static_assert(S::n_quad == S::k, "the identity needs the stages of collocation (k Gauss points)");
+  if (!slopes.valid) return;
+  constexpr int ns = S::n_state;
+  double z_end[ns];
+  for (int i = 0; i < ns; ++i) {
+    double d = 0.0;
+    for (int l = 0; l < S::n_quad; ++l) d += S::D[S::k - 1][l] * y[l * ns + i];
+    z_end[i] = z1[i] + (d - c[i]);
+  }
+  double work = 0.0, norm = 0.0;
+  for (int l = 0; l < S::n_quad; ++l) {
+    const double b = end_weight<S>(l);
+    for (int i = 0; i < ns; ++i) {
+      work += b * G[l][i] * slopes.F[l * ns + i];
+      norm += b * G[l][i] * G[l][i];
+    }
+  }
+  const double delta = S::hamiltonian(P, z_end) - H1 - h * work;
+  if (std::isfinite(delta) && norm > 0.0) mu = delta / (h * norm);
+}
+
 // One sweep: the gradients at y, one Newton step on f(mu) = 0 from the given mu, and
 // phi = Phi(y; mu). c is the stepper's compensation (cg_stepper's compensated summation
 // stores z_1 + (d_k - c)). Returns the first fault.
 template <class S>
 TFEM_FORMS_INLINE int corrected_stage_fixed_point_map(const typename S::parameters& P, const double* z1,
                                                       const double* c, double H1, const double* y, double h,
-                                                      double& mu, double* phi) {
-  constexpr int ns = S::n_state, nu = S::n_unknowns;
+                                                      double& mu, stage_slopes<S>& slopes, double* phi) {
+  constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns;
   double G[S::n_quad][S::n_state];
   if (const int fault = stage_gradients<S>(P, z1, y, G)) return fault;
+  if constexpr (S::n_quad == S::k) {
+    energy_identity_mu<S>(P, z1, c, H1, y, h, G, slopes, mu);
+    // F_l = Jmat G_l - mu G_l, and phi = h a F.
+    for (int l = 0; l < S::n_quad; ++l)
+      for (int i = 0; i < n; ++i) {
+        slopes.F[l * ns + i] = G[l][n + i] - mu * G[l][i];
+        slopes.F[l * ns + n + i] = -G[l][i] - mu * G[l][n + i];
+      }
+    slopes.valid = true;
+    for (int l = 0; l < S::n_quad; ++l)
+      for (int i = 0; i < ns; ++i) {
+        double s = 0.0;
+        for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * slopes.F[m * ns + i];
+        phi[l * ns + i] = h * s;
+      }
+    return 0;
+  }
   // Phi_0 (the uncorrected map) and Psi = d Phi / d mu: Jmat (Jmat grad H) = -grad H.
   double phi0[nu], psi[nu];
   stage_map_from_gradients<S>(h, G, phi0);
@@ -116,13 +183,13 @@ TFEM_FORMS_INLINE int corrected_stage_fixed_point_map(const typename S::paramete
 // then the q stages from these new p stages P'_m = p_1 + Phi_p,m,
 //   Phi_q,l = h sum_m a_lm (dH/dp(P'_m) - mu dH/dq(Q_m)),
 // and the scalar step with the gradients (dH/dq(Q_m), dH/dp(P'_m)). The same fixed points as
-// corrected_stage_fixed_point_map, in fewer sweeps (pendulum k = 2, h = 0.05: 0.74 of them,
+// corrected_stage_fixed_point_map, in fewer sweeps (pendulum k = 2, h = 0.05: 0.56 of them,
 // tests/numerics/test_energy_exact.cpp); k more evaluations of dH/dp per sweep than the
 // plain Gauss-Seidel sweep (for T = p' M^-1 p / 2, a product).
 template <class S>
 TFEM_FORMS_INLINE int corrected_stage_gauss_seidel_map(const typename S::parameters& P, const double* z1,
                                                        const double* c, double H1, const double* y, double h,
-                                                       double& mu, double* phi) {
+                                                       double& mu, stage_slopes<S>& slopes, double* phi) {
   constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns, nq = S::n_quad;
   double gq[nq][n], gp[nq][n];
   for (int m = 0; m < nq; ++m) {
@@ -130,6 +197,36 @@ TFEM_FORMS_INLINE int corrected_stage_gauss_seidel_map(const typename S::paramet
     for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
     if (const int fault = S::gradient_q(P, zm, gq[m])) return fault;
     if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
+  }
+  if constexpr (nq == S::k) {
+    double G[nq][ns];
+    for (int m = 0; m < nq; ++m)
+      for (int i = 0; i < n; ++i) G[m][i] = gq[m][i], G[m][n + i] = gp[m][i];
+    energy_identity_mu<S>(P, z1, c, H1, y, h, G, slopes, mu);
+    // The p stages' slopes F_p = -dH/dq(Q) - mu dH/dp(P), then the q stages' from the new p
+    // stages P' = p_1 + h a F_p: F_q = dH/dp(P') - mu dH/dq(Q).
+    for (int m = 0; m < nq; ++m)
+      for (int i = 0; i < n; ++i) slopes.F[m * ns + n + i] = -gq[m][i] - mu * gp[m][i];
+    for (int l = 0; l < nq; ++l)
+      for (int i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (int m = 0; m < nq; ++m) s += S::a[l][m] * slopes.F[m * ns + n + i];
+        phi[l * ns + n + i] = h * s;
+      }
+    for (int m = 0; m < nq; ++m) {
+      double zm[ns];
+      for (int i = 0; i < n; ++i) zm[n + i] = z1[n + i] + phi[m * ns + n + i];
+      if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
+      for (int i = 0; i < n; ++i) slopes.F[m * ns + i] = gp[m][i] - mu * gq[m][i];
+    }
+    slopes.valid = true;
+    for (int l = 0; l < nq; ++l)
+      for (int i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (int m = 0; m < nq; ++m) s += S::a[l][m] * slopes.F[m * ns + i];
+        phi[l * ns + i] = h * s;
+      }
+    return 0;
   }
   double phi0[nu], psi[nu];
   for (int l = 0; l < nq; ++l)
