@@ -4,7 +4,8 @@
 // discrete-gradient (order 2). The predictor's error estimate is of order k + 1 while the
 // error made is of order 2k (docs/adaptive.md): the sweeps of the higher k stop at looser
 // tolerances, where their final error is already at round-off level; the discrete
-// gradient's at the tolerance whose run takes tens of seconds.
+// gradient's at the tolerance whose run takes tens of seconds. On Kepler also the
+// time-symmetric steps of integrate_reversible (Pleiades: with the model's encounter time scale).
 #include "problems.hpp"
 #include "tfem_runs.hpp"
 #include "wp_kepler_k1_discrete_gradient.hpp"
@@ -43,6 +44,12 @@ void add_tfem_adaptive_kepler_tasks(const test_case& c, const sweep_options& opt
   add_tfem_adaptive_tasks<k3>(p, params(k3{}), c.T, sweep(4, 12, opt), out);
   add_tfem_adaptive_tasks<k4>(p, params(k4{}), c.T, sweep(4, 13, opt), out);
   add_tfem_adaptive_tasks<k6>(p, params(k6{}), c.T, sweep(4, 13, opt), out);
+  // Time-symmetric steps proportional to r^(3/2) (integrate_reversible, the model's
+  // [step_control] time_scale): no estimate and no rejection. h0 is the step at the
+  // pericentre, r = 0.01, where the orbit starts.
+  const std::vector<double> first_steps = geometric(2e-3, 2e-5, opt.quick ? 4.0 : 2.0);
+  add_tfem_reversible_tasks<k4>(p, params(k4{}), c.T, first_steps, out);
+  add_tfem_reversible_tasks<k6>(p, params(k6{}), c.T, first_steps, out);
   // Its error follows the tolerance and stays at the percent level (7.7e-3 at tol 1e-8, 16
   // million steps, `tfem stress --only adaptive`): the sweep stops at 1e-7.
   add_tfem_adaptive_tasks<k1dg>(p, params(k1dg{}), c.T, sweep(4, 7, opt), out);
@@ -68,6 +75,12 @@ void add_tfem_adaptive_pleiades_tasks(const test_case& c, const sweep_options& o
   add_tfem_adaptive_tasks<k2_full>(p, {}, c.T, sweep(4, 12, opt), out, "full form");
   add_tfem_adaptive_tasks<k4_full>(p, {}, c.T, sweep(4, 14, opt), out, "full form");
   add_tfem_adaptive_tasks<k6_full>(p, {}, c.T, sweep(4, 14, opt), out, "full form");
+  // Time-symmetric steps proportional to the model's time scale of the closest encounter
+  // (integrate_reversible): h0 is the first step, the largest of the run (the stars start
+  // far apart); the smallest is about 1/230 of it.
+  const std::vector<double> first_steps = geometric(0.24, 0.01, opt.quick ? 2.0 : std::sqrt(2.0));
+  add_tfem_reversible_tasks<k4>(p, {}, c.T, first_steps, out);
+  add_tfem_reversible_tasks<k6_full>(p, {}, c.T, first_steps, out, "full form");
   // The discrete gradient's error follows the tolerance (both O(h^2)): 1e-9 is the first to
   // reach 1e-8, 1.9 million steps.
   add_tfem_adaptive_tasks<k1dg>(p, {}, c.T, sweep(4, 9, opt), out);

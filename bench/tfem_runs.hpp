@@ -91,13 +91,14 @@ void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& c
 // where the time scale is (Kepler: at the pericentre).
 template <class Scheme, class Problem>
 void add_tfem_reversible_tasks(const Problem& problem, const typename Scheme::parameters& P, double T,
-                               const std::vector<double>& first_steps, std::vector<task>& out) {
+                               const std::vector<double>& first_steps, std::vector<task>& out,
+                               const std::string& variant = "") {
   static_assert(2 * Scheme::ndof == Problem::n_state, "scheme and problem differ in size");
   for (const double h0 : first_steps) {
     char setting[32];
     std::snprintf(setting, sizeof setting, "h0=%.4g", h0);
     task t;
-    t.method = tfem_method_name<Scheme>("reversible steps");
+    t.method = tfem_method_name<Scheme>(variant.empty() ? "reversible steps" : variant + ", reversible steps");
     t.setting = setting;
     t.is_tfem = true;
     t.run = [problem, P, T, h0](bool monitor) {
