@@ -227,7 +227,13 @@ void header_writer::sizes() {
     out_ << "  // residual<long double> exists: the runtime refines the converged step with it (cg_stepper).\n"
          << "  static constexpr bool extended_refinement = true;\n";
   if (rule_based()) out_ << "  static constexpr int n_quad = " << s_.rule.nodes.size() << ";\n";
-  if (plan_.energy_correction)
+  if (plan_.equip)
+    out_ << "  // equip: the runtime perturbs the Gauss tableau to a + alpha equip_delta, one alpha per\n"
+         << "  // element so that H(z_end) = H(z_1); the end value is z_1 + h sum_m b_m Jmat grad H_m\n"
+         << "  // (tfem/forms/equip.hpp). Solved in the fixed-point sweeps only, as energy_correction.\n"
+         << "  static constexpr bool energy_correction = true;\n"
+         << "  static constexpr bool equip = true;\n";
+  else if (plan_.energy_correction)
     out_ << "  // discrete-gradient for k > 1: the runtime corrects the stage gradients by one scalar per\n"
          << "  // element so that H(z_end) = H(z_1) (tfem/forms/energy_correction.hpp).\n"
          << "  static constexpr bool energy_correction = true;\n";
@@ -393,6 +399,7 @@ void header_writer::tables() {
     table("D", "[k][n_quad]", Drows);
     out_ << "  // N_Jl = M_J(xi_l), J = 2..k+1: Y_l = sum_J N_Jl d_J (M_1 drops out, (43)).\n";
     table("N", "[k][n_quad]", s_.N);
+    if (plan_.equip) equip_tables(t);
     out_ << "\n";
     return;
   }
@@ -440,6 +447,63 @@ void header_writer::tables() {
   out_ << "\n";
 }
 
+
+// EQUIP's tables (Brugnano, Iavernaro & Trigiante, "Energy- and quadratic invariants-preserving
+// integrators based upon Gauss collocation formulae", SIAM J. Numer. Anal. 50 (2012)
+// 2897-2916): Gauss's tableau in
+// W-transformed form a = P X P^T Omega, with P_lj = sqrt(2j + 1) L_j(c_l) the orthonormal
+// shifted Legendre polynomials at the nodes (j = 0..s-1), Omega = diag(b) and X tridiagonal,
+// X_00 = 1/2, X_{j-1,j} = -xi_j, X_{j,j-1} = xi_j, xi_j = 1 / (2 sqrt(4 j^2 - 1)). Since
+// X + X^T = e_0 e_0^T, a(alpha) = P (X + alpha W) P^T Omega is symplectic for any skew W, so
+// every quadratic invariant is kept for any alpha; W perturbs the last pair,
+// xi_{s-1} -> xi_{s-1} (1 - alpha). Emitted: b and Delta = P W P^T Omega, each entry exact
+// (square roots, or the 60-digit nodes for s >= 4) until rounded once. The product P X P^T
+// Omega is checked against the emitted a, so a wrong sign convention cannot pass silently.
+void header_writer::equip_tables(const rk_tableau& t) {
+  const int s = static_cast<int>(s_.rule.nodes.size());
+  if (s < 2) throw std::logic_error("equip_tables: needs at least 2 Gauss points");
+  // P_lj = sqrt(2j + 1) L_j(c_l), L_j(x) = P_j(2x - 1) by the three-term recurrence.
+  GiNaC::matrix P(s, s), X(s, s), Om(s, s), Wm(s, s);
+  for (int l = 0; l < s; ++l) {
+    const ex x = 2 * s_.rule.nodes[l] - 1;
+    ex p0 = 1, p1 = x;
+    for (int j = 0; j < s; ++j) {
+      const ex Lj = j == 0 ? ex(1) : p1;
+      P(l, j) = (GiNaC::sqrt(ex(2 * j + 1)) * Lj).expand();
+      if (j >= 1) {
+        const ex p2 = ((2 * j + 1) * x * p1 - j * p0) / (j + 1);
+        p0 = p1;
+        p1 = p2.expand();
+      }
+    }
+    Om(l, l) = s_.rule.weights[l];
+  }
+  auto xi = [](int j) { return 1 / (2 * GiNaC::sqrt(ex(4 * j * j - 1))); };
+  X(0, 0) = GiNaC::numeric(1, 2);
+  for (int j = 1; j < s; ++j) {
+    X(j - 1, j) = -xi(j);
+    X(j, j - 1) = xi(j);
+  }
+  Wm(s - 2, s - 1) = xi(s - 1);
+  Wm(s - 1, s - 2) = -xi(s - 1);
+  const GiNaC::matrix right = P.transpose().mul(Om);
+  const GiNaC::matrix A = P.mul(X).mul(right), Delta = P.mul(Wm).mul(right);
+  double worst = 0;
+  for (int l = 0; l < s; ++l)
+    for (int m = 0; m < s; ++m)
+      worst = std::fmax(worst, std::fabs(to_double((A(l, m) - t.a[l][m]).expand())));
+  if (!(worst < 1e-30))
+    throw std::logic_error("equip_tables: P X P^T Omega differs from the Gauss tableau by " + std::to_string(worst));
+  std::vector<std::vector<ex>> Drows(s, std::vector<ex>(s));
+  for (int l = 0; l < s; ++l)
+    for (int m = 0; m < s; ++m) Drows[l][m] = Delta(l, m).expand();
+  out_ << "  // EQUIP (Brugnano, Iavernaro & Trigiante, SIAM J. Numer. Anal. 50 (2012)): the stage\n"
+       << "  // table a(alpha) = a + alpha equip_delta, equip_delta = P W P^T diag(b), which is symplectic\n"
+       << "  // for every alpha (W skew, on the last pair of the W-transformed tableau), and the Gauss\n"
+       << "  // weights b of the end value z_1 + h sum_m b_m Jmat grad H_m (exact until rounded once).\n";
+  vector_table("b", "[n_quad]", s_.rule.weights);
+  table("equip_delta", "[n_quad][n_quad]", Drows);
+}
 
 // The eigenstructure of the stage table a for simplified Newton's blocks
 // (runtime/tfem/stage_eigenstructure.hpp), computed here once, in double from the

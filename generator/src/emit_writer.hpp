@@ -122,6 +122,7 @@ class header_writer {
   void mass_matrix_inverse();
   bool constant_mass_is_diagonal() const;
   void stage_eigen_tables(const rk_tableau& t);
+  void equip_tables(const rk_tableau& t);
 
   // emit_forms.cpp
   void shape();

@@ -12,6 +12,13 @@ void check_scheme_request(int k, const quadrature_spec& q) {
   if (q.kind == quadrature_kind::gauss && q.points > max_gauss_points)
     throw std::invalid_argument("--quadrature: at most " + std::to_string(max_gauss_points) + " Gauss points (got " +
                                 std::to_string(q.points) + ")");
+  // EQUIP perturbs the last off-diagonal pair of Gauss's W-transformed tableau X (Brugnano,
+  // Iavernaro & Trigiante 2012); with one point X = (1/2) has none, and a skew perturbation of
+  // a 1 x 1 matrix is zero.
+  if (q.kind == quadrature_kind::equip && k < 2)
+    throw std::invalid_argument("--quadrature: 'equip' needs k >= 2 (got k = " + std::to_string(k) +
+                                "): 1-point Gauss has no off-diagonal pair to perturb; for k = 1 use "
+                                "discrete-gradient (H) or midpoint (quadratic invariants)");
   if (q.kind == quadrature_kind::discrete_gradient && q.points != 0) {
     if (q.points > max_gauss_points)
       throw std::invalid_argument("--quadrature: at most " + std::to_string(max_gauss_points) + " Gauss points (got " +
@@ -33,10 +40,11 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
   g.plan = plan_scheme(g.model, k, q, form);
   if (g.plan.energy_correction &&
       (iteration == emitted_iteration::newton || iteration == emitted_iteration::simplified_newton))
-    throw std::invalid_argument("--iteration " + iteration_name(iteration) + ": '" + q.name() + "' with " +
-                                (k > 1 ? std::string("k > 1") : "more than one point") +
-                                " solves its energy correction inside the fixed-point iteration only; use "
-                                "--iteration fixed-point or auto");
+    throw std::invalid_argument("--iteration " + iteration_name(iteration) + ": '" + q.name() + "' " +
+                                (g.plan.equip ? std::string("solves its scalar alpha")
+                                              : std::string("with ") + (k > 1 ? "k > 1" : "more than one point") +
+                                                    " solves its energy correction") +
+                                " inside the fixed-point iteration only; use --iteration fixed-point or auto");
   // (26) and (47) use no tables of a rule; the element tables are those of k = 1.
   const quadrature_rule rule = g.plan.integrals == integral_kind::quadrature_rule
                                    ? g.plan.rule

@@ -52,7 +52,7 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
   scheme_plan p;
   p.k = k;
   p.requested = q;
-  const std::string others = "quadratures that apply: gauss:N, midpoint, trapezoidal, discrete-gradient";
+  const std::string others = "quadratures that apply: gauss:N, midpoint, trapezoidal, discrete-gradient, equip";
   switch (q.kind) {
     case quadrature_kind::gauss:
     case quadrature_kind::midpoint:
@@ -100,6 +100,17 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
       }
       break;
     }
+    case quadrature_kind::equip:
+      // k >= 2 (check_scheme_request). The stage form of k-point Gauss; the runtime perturbs
+      // its tableau by alpha Delta per element. Always the full form: the eliminated form has
+      // no stage gradients to carry the perturbation.
+      p.rule = gauss_legendre(k);
+      p.energy_correction = true;
+      p.equip = true;
+      p.explanation = "equip: " + std::to_string(k) +
+                      "-point Gauss with the EQUIP perturbation of its tableau (Brugnano, Iavernaro & Trigiante "
+                      "2012): H and the quadratic invariants kept";
+      break;
   }
   const bool eliminable = constant_mass_matrix(m) && p.integrals == integral_kind::quadrature_rule &&
                           p.rule.degree() >= 2 * k - 1 && !p.energy_correction;

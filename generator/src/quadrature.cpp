@@ -19,6 +19,7 @@ std::string quadrature_spec::name() const {
     case quadrature_kind::exact: return "exact";
     case quadrature_kind::discrete_gradient:
       return points == 0 ? "discrete-gradient" : "discrete-gradient:" + std::to_string(points);
+    case quadrature_kind::equip: return "equip";
   }
   return "?";
 }
@@ -32,11 +33,15 @@ std::string quadrature_spec::identifier() const {
 
 quadrature_spec parse_quadrature(const std::string& text) {
   const std::string accepted = "expected gauss:N (N = 1.." + std::to_string(max_gauss_points) +
-                               "), midpoint, trapezoidal, exact, discrete-gradient or discrete-gradient:N";
+                               "), midpoint, trapezoidal, exact, discrete-gradient, discrete-gradient:N or equip";
   quadrature_spec s;
   if (text == "midpoint") s.kind = quadrature_kind::midpoint;
   else if (text == "trapezoidal") s.kind = quadrature_kind::trapezoidal;
   else if (text == "exact") s.kind = quadrature_kind::exact;
+  else if (text == "equip") {
+    s.kind = quadrature_kind::equip;
+    s.points = 0;  // k Gauss points, k known only with the scheme (plan_scheme)
+  }
   else if (text == "discrete-gradient") {
     s.kind = quadrature_kind::discrete_gradient;
     s.points = 0;  // k points, k known only with the scheme (plan_scheme)

@@ -17,6 +17,7 @@
 #include <tfem/fixed_point.hpp>
 #include <tfem/forms/eliminated_form.hpp>
 #include <tfem/forms/energy_correction.hpp>
+#include <tfem/forms/equip.hpp>
 #include <tfem/newton.hpp>
 #include <tfem/scheme_traits.hpp>
 #include <tfem/simplified_newton.hpp>
@@ -133,6 +134,7 @@ class cg_stepper {
       auto_memory[0] = preferred_, auto_memory[1] = steps_until_probe_, auto_memory[2] = probe_interval_;
     }
     const double mu_before = mu_;
+    [[maybe_unused]] const auto equip_before = equip_;
     unknowns_type x;
     Scheme::unknowns_from_nodes(dz.data(), x.data());
 
@@ -142,11 +144,21 @@ class cg_stepper {
     step_report report = solve(z1, h, x, lu, have_lu);
     if (report.status != newton_status::converged) {
       mu_ = mu_before;
+      equip_ = equip_before;
       return report;
     }
     if (Scheme::nodes_from_unknowns(parameters_, z1.data(), x.data(), h, dz.data()) != 0 || !dz.allFinite()) {
       report.status = newton_status::non_finite;
       return report;
+    }
+    if constexpr (has_equip<Scheme>()) {
+      // EQUIP's end value is the Runge-Kutta sum with the Gauss weights (what is symplectic),
+      // not the extrapolation of the stages (forms/equip.hpp).
+      for (int i = 0; i < n_state; ++i) dz[(Scheme::k - 1) * n_state + i] = equip_.d_end[i];
+      if (!dz.allFinite()) {
+        report.status = newton_status::non_finite;
+        return report;
+      }
     }
     const auto& d = dz;
     if constexpr (tested) {
@@ -158,6 +170,7 @@ class cg_stepper {
         steps_until_probe_ = auto_memory[1];
         probe_interval_ = auto_memory[2];
         mu_ = mu_before;
+        equip_ = equip_before;
         report.committed = false;
         return report;
       }
@@ -335,7 +348,18 @@ class cg_stepper {
                          fixed_size_lu<n_unknowns>& lu, bool& have_lu, const fixed_point_control& control) {
     have_lu = false;
     if (kind == iteration_kind::fixed_point) {
-      if constexpr (has_energy_correction<Scheme>()) {
+      if constexpr (has_equip<Scheme>()) {
+        // EQUIP: alpha and its sensitivity V (kept from the last element) solved in the same
+        // sweeps, the slope measured afresh in each element; the energy target as for mu below.
+        const state_type c = compensated_ ? compensation_ : state_type::Zero();
+        const double H1 = energy_target_;
+        equip_.updates = 0;
+        auto map = [&](const unknowns_type& u, unknowns_type& phi) {
+          return forms::equip_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
+                                                            equip_, phi.data());
+        };
+        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+      } else if constexpr (has_energy_correction<Scheme>()) {
         // The energy-exact stage form: mu_ (kept from the last element as its predictor)
         // is solved in the same sweeps, against the end value as step() will store it.
         // The energy it keeps is that of the first state of the history (energy_target_, set
@@ -529,6 +553,9 @@ class cg_stepper {
   // Energy-exact stage form: the element's correction scalar (forms/energy_correction.hpp).
   double mu_ = 0.0;
   double energy_target_ = 0.0;
+  // EQUIP stage form: the element's alpha, slope and end increment (forms/equip.hpp).
+  struct no_equip {};
+  std::conditional_t<has_equip<Scheme>(), forms::equip_scalar<Scheme>, no_equip> equip_;
   // The factorised tangent of the current step (a member, not a local: above Eigen's stack
   // limit its storage is on the heap, and a per-step allocation of it cost a fixed-point
   // step of 256 unknowns 18x its gradient evaluations).

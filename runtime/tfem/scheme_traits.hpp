@@ -122,6 +122,18 @@ constexpr bool has_energy_correction() {
   else return false;
 }
 
+// EQUIP stage form (forms/equip.hpp): declares equip = true besides energy_correction = true
+// (the same fixed-point-only solve of one scalar per element, its own map and end value).
+template <class S, class = void>
+struct has_equip_flag : std::false_type {};
+template <class S>
+struct has_equip_flag<S, std::void_t<decltype(S::equip)>> : std::true_type {};
+template <class S>
+constexpr bool has_equip() {
+  if constexpr (has_equip_flag<S>::value) return S::equip;
+  else return false;
+}
+
 // Simplified Newton: in the stage form from the Hessian at z_1 (no tangent needed),
 // otherwise by freezing the exact tangent for the step.
 template <class S>

@@ -8,6 +8,9 @@
 //  - `discrete-gradient`: the nonstandard rule (47) for k = 1, any n; for k > 1 the
 //    k-point Gauss rule in the stage form with the scalar energy correction of the stage
 //    gradients (runtime/tfem/forms/energy_correction.hpp), always the full form.
+//  - `equip` (k >= 2): the k-point Gauss stage form with the EQUIP perturbation of its
+//    tableau (Brugnano, Iavernaro & Trigiante 2012), one scalar per element solved in the
+//    fixed-point sweeps (runtime/tfem/forms/equip.hpp); H and every quadratic invariant kept.
 //  - The eliminated form (Tables II-IV generalised) when the system is natural
 //    with a constant mass matrix and the rule integrates the momentum terms
 //    M~_I M_J exactly (degree >= 2k - 1); otherwise the full z = (q, p) form.
@@ -37,6 +40,10 @@ struct scheme_plan {
   bool stage_unknowns = false;
   // discrete-gradient with k > 1: the stage form plus the runtime's energy correction.
   bool energy_correction = false;
+  // equip (k >= 2): k-point Gauss with the EQUIP perturbation A(alpha) = A + alpha Delta of
+  // its tableau (runtime/tfem/forms/equip.hpp); also energy_correction (the same
+  // fixed-point-only solve of one scalar per element), always the full stage form.
+  bool equip = false;
   std::string explanation;  // one line for `tfem gen` and the banner
 };
 

@@ -14,7 +14,7 @@ namespace tfem::gen {
 // code grows without use.
 constexpr int max_gauss_points = 64;
 
-enum class quadrature_kind { gauss, midpoint, trapezoidal, exact, discrete_gradient };
+enum class quadrature_kind { gauss, midpoint, trapezoidal, exact, discrete_gradient, equip };
 
 struct quadrature_spec {
   quadrature_kind kind = quadrature_kind::gauss;
@@ -23,7 +23,8 @@ struct quadrature_spec {
   std::string identifier() const;      // for C++ names: "gauss_3", "midpoint", ...
 };
 
-// Parses "gauss:N", "midpoint", "trapezoidal", "exact", "discrete-gradient", "discrete-gradient:N".
+// Parses "gauss:N", "midpoint", "trapezoidal", "exact", "discrete-gradient", "discrete-gradient:N",
+// "equip".
 // Throws std::invalid_argument with a message naming the accepted forms.
 quadrature_spec parse_quadrature(const std::string& text);
 
