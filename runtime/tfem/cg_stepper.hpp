@@ -353,12 +353,14 @@ class cg_stepper {
         // sweeps, the slope measured afresh in each element; the energy target as for mu below.
         const state_type c = compensated_ ? compensation_ : state_type::Zero();
         const double H1 = energy_target_;
-        equip_.updates = 0;
+        forms::equip_start_element(equip_);
         auto map = [&](const unknowns_type& u, unknowns_type& phi) {
           return forms::equip_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
                                                             equip_, phi.data());
         };
-        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+        fixed_point_control equip_control = control;
+        equip_control.max_growth = 1e12;
+        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, equip_control);
       } else if constexpr (has_energy_correction<Scheme>()) {
         // The energy-exact stage form: mu_ (kept from the last element as its predictor)
         // is solved in the same sweeps, against the end value as step() will store it.

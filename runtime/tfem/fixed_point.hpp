@@ -19,6 +19,10 @@ struct fixed_point_control {
   // increments exceeds this from the fourth sweep on (detail::contracts_too_slowly); the
   // automatic iteration sets it, a user's explicit fixed point runs on (1: never).
   double max_contraction = 1.0;
+  // Growth of ||r|| to this times the first sweep's ends the iteration. The EQUIP map
+  // (forms/equip.hpp) raises it: a step of its alpha on converged stages moves them, by design,
+  // far more than the first increment of a well-predicted element.
+  double max_growth = 1e3;
 };
 
 // Sweeps x <- Phi(x) from the predictor x until the increment reaches round-off, at most
@@ -82,7 +86,7 @@ TFEM_FORMS_INLINE step_report fixed_point_solve(Eigen::Matrix<double, N, 1>& x, 
     }
     if (sweep == 1) first = r;
     stalls = c >= previous ? stalls + 1 : 0;
-    if (stalls >= 3 || r > 1e3 * first) break;
+    if (stalls >= 3 || r > control.max_growth * first) break;
     // detail::contracts_too_slowly: from the fourth sweep on, inc / first > max_contraction^(m-1).
     if (watch_contraction) {
       if (sweep >= 2) contraction_bound *= control.max_contraction;

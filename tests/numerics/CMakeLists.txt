@@ -34,6 +34,27 @@ foreach(case 5:discrete-gradient 6:discrete-gradient 1:discrete-gradient:2 2:dis
                    ITERATION fixed-point)
   list(APPEND dg_steppers dg_pendulum_k${k}_${rule_id})
 endforeach()
+# equip (test_equip.cpp, its own executable): fixed-point headers (the only iteration it has).
+set(equip_steppers "")
+foreach(case kepler:2 solar_system:2 pendulum:2 pendulum:3 pendulum:4)
+  string(REPLACE ":" ";" parts "${case}")
+  list(GET parts 0 model)
+  list(GET parts 1 k)
+  tfem_add_stepper(equip_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE equip
+                   ITERATION fixed-point)
+  list(APPEND equip_steppers equip_${model}_k${k})
+endforeach()
+add_executable(test_equip test_equip.cpp)
+target_include_directories(test_equip PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+# The outer solar system over 2e4 steps of 10 days in the suite; 1e5 measured separately
+# (docs/energy-exact.md) with -DTFEM_EQUIP_SOLAR_STEPS=100000.
+set(TFEM_EQUIP_SOLAR_STEPS 20000 CACHE STRING "steps of the outer solar system in test_equip")
+target_compile_definitions(test_equip PRIVATE SOLAR_STEPS=${TFEM_EQUIP_SOLAR_STEPS})
+target_link_libraries(test_equip PRIVATE tfem_runtime solar_system_k2_gauss_2 dg_kepler_k2 dg_solar_system_k2
+                      ${equip_steppers} GTest::gtest_main)
+target_compile_options(test_equip PRIVATE -Wall -Wextra)
+gtest_discover_tests(test_equip)
+
 # The Pleiades problem with step size control (test_pleiades.cpp).
 tfem_add_stepper(pleiades_k4_gauss_4 MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K 4 QUADRATURE gauss:4)
 tfem_add_stepper(pleiades_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K 1 QUADRATURE discrete-gradient)

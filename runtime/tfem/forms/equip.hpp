@@ -21,24 +21,27 @@
 // alpha is solved inside the fixed-point sweeps, as mu of energy_correction.hpp (no outer loop
 // of full solves): the stage map is linear in alpha, Phi(Y; alpha) = Phi_0(Y) + alpha Psi(Y),
 // Psi_l = h sum_m Delta_lm Jmat G_m. Unlike mu, alpha does not enter the end value of a
-// sweep directly (b does not change), only through the next sweep's stages. So the slope of
-//   f(alpha) = H(z_end) - H(z_1)
-// is the change of f when the stages move by Psi d alpha. It is measured once per element by
-// a difference quotient (k more gradient evaluations and one of H, at the first sweep near the
-// fixed point): an estimate from the stage gradients alone is not available, since for s = 2
-// the leading term of d z_end / d alpha cancels in the b-weighted sum (sum_l b_l L_1(c_l) = 0)
-// and the slope is O(h^3), set by the Hessian. f is nearly linear in alpha (the perturbation
-// is O(h alpha) of the stages), so a step of 2^-8 in alpha gives the slope to a relative
-// O(2^-8 h L) and far above the rounding of H; a wrong slope only slows the sweeps that refine
-// alpha, each of which takes one Newton step on f from the previous alpha.
+// sweep directly (b does not change), only through the stages, and not only through Psi:
+// the stages' own feedback, V = dY/d alpha = (I - Phi')^-1 Psi at the fixed point, changes the
+// slope by a factor 2 or more (for s = 2 the leading term of d z_end / d alpha cancels in the
+// b-weighted sum, sum_l b_l L_1(c_l) = 0, and the slope is O(h^3); with Psi alone the steps on
+// alpha overshot and the sweeps diverged, Kepler e = 0.6, h = 0.02). So each sweep near the
+// fixed point also takes one Neumann iteration V <- Phi'(Y) V + Psi and measures the slope
+// f'(Y) V = grad H(z_end) . d z_end along V, both from the gradients at Y + eps V (k more
+// gradient evaluations and one at z_end per sweep); the step on alpha moves the stages by
+// V d alpha as well, so that the next sweep's f sees the whole response. Safeguards, each
+// for a measured failure (equip_stage_fixed_point_map): steps only with a slope that two
+// sweeps agree on and that the difference quotient resolves, none within the rounding of f,
+// the smallest |alpha| that brings f within it, steps larger than the sweep's change only on
+// converged stages (and at most equip_max_restarts of those), |alpha| <= 1/4.
+//
+// Known limit: for s = 3 the slope is often below what the difference quotients resolve;
+// then alpha is 0 (Gauss) or stale, H is kept only to ~1e-11 over 1e5 Kepler steps and the
+// pendulum's order measures 4.7, not 6 (docs/energy-exact.md). A slope from the Hessian
+// (gradient_hessian) instead of differences of gradients is the fix to try.
 #pragma once
 #include <cmath>
-#ifdef TFEM_EQUIP_DEBUG
-#include <cstdio>
-#endif
-#ifdef TFEM_EQUIP_DEBUG
-#include <cstdio>
-#endif
+#include <utility>
 
 #include "inline.hpp"
 #include "stage_form.hpp"
@@ -52,6 +55,9 @@ struct equip_scalar {
   double V[S::n_unknowns] = {};       // d Y / d alpha at the fixed point (Neumann iterates)
   double Vs[S::n_unknowns] = {};      // the V the slope was measured along
   double slope = 0.0;                 // f'(Y) Vs: d f / d alpha with the stages moved by Vs
+  double last_slope = 0.0;            // the measurement before, in this element
+  bool reliable = false;              // whether this element had a slope to step with
+  int restarts = 0;                   // steps taken on converged stages, in this element
   int updates = 0;                    // Neumann iterations of V in this element (the stepper
                                       // resets it per element)
   double d_end[S::n_state] = {};      // h sum_m b_m Jmat G_m of the last sweep's input stages
@@ -98,16 +104,27 @@ TFEM_FORMS_INLINE double equip_defect(const typename S::parameters& P, const dou
   return S::hamiltonian(P, z_end) - H1;
 }
 
-// Neumann iterations of V per element: V = Psi, then Psi + Phi' Psi, whose slope alpha's
-// steps use (measured, Kepler e = 0.6 at the pericentre, h = 0.02: 5% from that of the
-// converged V, -3.32e-5 against -3.49e-5; enough for a Newton step that contracts faster
-// than the stages do).
+// Neumann iterations of V per element: one in every sweep near the fixed point (V = Psi, then
+// Psi + Phi' Psi, ...: the slope along the second is 5% from that of the converged V, Kepler
+// e = 0.6 at the pericentre, h = 0.02, -3.32e-5 against -3.49e-5, and near the symmetric points
+// of the orbit, where the slope passes through zero, only the converged V gives it).
 constexpr int equip_updates_per_element = 1000;
 // The most the Newton step on alpha may move the stages relative to the sweep's change, and
 // the change (relative to the stages) below which f is accurate enough for any step.
 constexpr double equip_step_cap = 1.0;
 constexpr double equip_converged = 1e-12;
 constexpr double equip_alpha_max = 0.25;
+constexpr int equip_max_restarts = 2;
+
+// What the stepper does at the start of each element: alpha from the last element if that one
+// had a slope to trust, else 0 (Gauss).
+template <class S>
+inline void equip_start_element(equip_scalar<S>& e) {
+  if (!e.reliable) e.alpha = 0.0;
+  e.reliable = false;
+  e.updates = 0;
+  e.restarts = 0;
+}
 
 // One sweep: the gradients at y, the end increment from them, and phi = Phi(y; alpha); near
 // the fixed point also one Newton step on f(alpha) = 0 along V (header comment). Returns the
@@ -161,11 +178,18 @@ TFEM_FORMS_INLINE int equip_stage_fixed_point_map(const typename S::parameters& 
         // e = 0.6, h = 0.02: slope ~1e-13, while H's rounding over eps is ~1e-15 / 1e-4).
         double z_end[ns], g_end[ns];
         for (int i = 0; i < ns; ++i) z_end[i] = z1[i] + (e.d_end[i] - c[i]);
+        // The dot product's terms are ~1e-6 off (the difference quotient's O(eps V) error); a
+        // slope below 1e-3 of their sum is not resolved and counts as 0 (unreliable): once
+        // measured consistently but wrong (3.6e-13, s = 3), it walked alpha to 0.13.
         double s = NAN;
         if (S::gradient(P, z_end, g_end) == 0) {
           s = 0.0;
-          for (int i = 0; i < ns; ++i) s += g_end[i] * (d2[i] - e.d_end[i]);
-          s /= eps;
+          double terms = 0.0;
+          for (int i = 0; i < ns; ++i) {
+            s += g_end[i] * (d2[i] - e.d_end[i]);
+            terms += std::fabs(g_end[i] * (d2[i] - e.d_end[i]));
+          }
+          s = std::fabs(s) >= 1e-3 * terms ? s / eps : 0.0;
         }
         double Vn[nu];
         bool finite = std::isfinite(s);
@@ -174,6 +198,7 @@ TFEM_FORMS_INLINE int equip_stage_fixed_point_map(const typename S::parameters& 
           finite = finite && std::isfinite(Vn[j]);
         }
         if (finite) {
+          e.last_slope = e.updates > 0 ? e.slope : 0.0;
           e.slope = s;
           for (int j = 0; j < nu; ++j) e.Vs[j] = V[j], e.V[j] = Vn[j];
           ++e.updates;
@@ -189,19 +214,48 @@ TFEM_FORMS_INLINE int equip_stage_fixed_point_map(const typename S::parameters& 
   // slope is a small difference (O(h^3) for s = 2), steps on the rounding of H moved the stages
   // by ~1e-12 per sweep, forever (measured: Kepler e = 0.6 near the apocentre, h = 0.02, a
   // 3-cycle that never passed the round-off test). The floor is that of H at z_end,
-  // 16 eps (|H1| + |z_1| |grad H|_1), grad H ~ the b-weighted stage gradients (measured: f of
-  // converged stages scatters to 8e-15 on Kepler, where 4 eps (...) is 2.2e-15).
-  if (e.updates >= 2 && e.slope != 0.0) {
-    double zmax = 0.0, g1 = 0.0;
+  // 16 eps (|H1| + sum_i |z_1,i dH/dz_i|), grad H ~ the b-weighted stage gradients (measured:
+  // f of converged stages scatters to 8e-15 on Kepler, where 4 eps (...) is 2.2e-15; the sum
+  // is componentwise: |z|_inf |grad H|_1 is 1 for the outer solar system, whose H is 3e-8).
+  // Only with a slope that two measurements in a row agree on (to 10%): for s = 3 away from
+  // the pericentre the slope is ~1e-7 of |d z_end / d alpha| (f barely depends on alpha), below
+  // what a difference quotient resolves, and successive measurements scattered in sign
+  // (Kepler e = 0.6, h = 0.02: 1.0e-13, -4.3e-13, 3.0e-13), which set off a cycle of steps
+  // that never converged. There Gauss keeps H to its rounding, alpha stays, and an element
+  // that ends without such a slope hands alpha = 0 to the next (equip_start_element): a value
+  // left from a step on noise (0.13) stayed for hundreds of steps and drifted H by 2e-14 each.
+  if (e.updates >= 3 && e.slope != 0.0 && e.last_slope != 0.0 &&
+      std::fabs(e.slope - e.last_slope) <= 0.1 * std::fabs(e.slope)) {
+    e.reliable = true;
+    double zg = 0.0;
     for (int i = 0; i < ns; ++i) {
-      zmax = std::fmax(zmax, std::fabs(z1[i]));
       double v = 0.0;
       for (int m = 0; m < nq; ++m) v += S::b[m] * G[m][i];
-      g1 += std::fabs(v);
+      zg += std::fabs(z1[i] * v);
     }
-    const double floor = 16.0 * 2.220446049250313e-16 * (std::fabs(H1) + zmax * g1);
+    const double floor = 16.0 * 2.220446049250313e-16 * (std::fabs(H1) + zg);
+    // Within the floor alpha stays. Outside, not a plain Newton step -f / slope: the alpha
+    // closest to 0 whose linearised f is within half the floor, i.e. the smallest perturbation
+    // of Gauss that keeps H to its rounding.
+    // Where the slope is at rounding itself (s = 3 away from the pericentre, where Gauss keeps
+    // H to 1e-15 anyway) Newton steps followed f's rounding, alpha random-walked to 0.25 and
+    // its systematic f drifted H by 1e-14 per step (Kepler e = 0.6, h = 0.02: 8.4e-12 after
+    // 1e5 steps); this choice takes alpha back to 0 there and is the Newton step elsewhere.
+    double target = e.alpha;
     if (std::fabs(f) > floor) {
-      const double da = -f / e.slope;
+      double lo = e.alpha + (-f - 0.5 * floor) / e.slope, hi = e.alpha + (-f + 0.5 * floor) / e.slope;
+      if (lo > hi) std::swap(lo, hi);
+      target = lo > 0.0 ? lo : hi < 0.0 ? hi : 0.0;
+      // alpha = O(h^(2s-2)) is a small perturbation of Gauss (measured: ~1e-4 for s = 2 and 3,
+      // Kepler, h = 0.02); beyond |alpha| = 1/4 the linearisation is not to be trusted.
+      if (std::fabs(target) > equip_alpha_max) target = e.alpha;
+    }
+    // An alpha that moves f by less than the floor does nothing for H, but its systematic
+    // part does (alpha = 0.13 left by an earlier step, slope 5e-14: H drifted 1e-14 per step
+    // for s = 3 at the apocentre, where no alpha in range could repair it): back to Gauss.
+    if (target == e.alpha && std::fabs(e.slope * e.alpha) <= 0.25 * floor) target = 0.0;
+    const double da = target - e.alpha;
+    if (da != 0.0) {
       // At a symmetric point of a reversible orbit (Kepler's pericentre and apocentre) f and
       // its slope both pass through zero (a symmetric step keeps H for every alpha); alpha,
       // their ratio, stays smooth (Kepler e = 0.6, h = 0.02: 1.053e-4, 1.087e-4 at the two
@@ -211,19 +265,17 @@ TFEM_FORMS_INLINE int equip_stage_fixed_point_map(const typename S::parameters& 
       // converged (then f is accurate, the step is taken and the sweeps reconverge).
       double vmax = 0.0;
       for (int j = 0; j < nu; ++j) vmax = std::fmax(vmax, std::fabs(e.Vs[j]));
-      if (std::fabs(da) * vmax > equip_step_cap * change && change > equip_converged * size) return 0;
-      // alpha = O(h^(2s-2)) is a small perturbation of Gauss (measured: ~1e-4 for s = 2 and 3,
-      // Kepler, h = 0.02); a step beyond |alpha| = 1/4 follows f's rounding over a slope that is
-      // itself at rounding (s = 3 away from the pericentre, where Gauss keeps H to 1e-15 anyway)
-      // and once walked alpha to 40 over 4640 steps, where the sweeps failed.
-      if (std::fabs(e.alpha + da) > equip_alpha_max) return 0;
-      e.alpha += da;
+      const bool small = std::fabs(da) * vmax <= equip_step_cap * change;
+      if (!small && change > equip_converged * size) return 0;
+      // A step on converged stages makes the sweeps start over; at most equip_max_restarts of
+      // them per element, so that a slope at rounding cannot cycle alpha forever (s = 3,
+      // Kepler, h = 0.02: 1.1e-13, -3.4e-13, 2.6e-13 in successive sweeps, alpha between 0 and
+      // 0.047 until max_sweeps). Where that limit is reached H is kept to ~1e-14 only.
+      if (!small && ++e.restarts > equip_max_restarts) return 0;
+      e.alpha = target;
       for (int j = 0; j < nu; ++j) phi[j] += e.Vs[j] * da;
     }
   }
-#ifdef TFEM_EQUIP_DEBUG
-  std::fprintf(stderr, "  f %.3e slope %.3e alpha %.3e change %.3e updates %d\n", f, e.slope, e.alpha, change, e.updates);
-#endif
   return 0;
 }
 
