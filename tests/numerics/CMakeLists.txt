@@ -46,9 +46,8 @@ foreach(case kepler:2 solar_system:2 pendulum:2 pendulum:3 pendulum:4)
 endforeach()
 add_executable(test_equip test_equip.cpp)
 target_include_directories(test_equip PRIVATE ${PROJECT_SOURCE_DIR}/generated)
-# The outer solar system over 2e4 steps of 10 days in the suite; 1e5 measured separately
-# (docs/energy-exact.md) with -DTFEM_EQUIP_SOLAR_STEPS=100000.
-set(TFEM_EQUIP_SOLAR_STEPS 20000 CACHE STRING "steps of the outer solar system in test_equip")
+# The outer solar system over 1e5 steps of 10 days (2.4 s for equip, gauss:2, discrete-gradient).
+set(TFEM_EQUIP_SOLAR_STEPS 100000 CACHE STRING "steps of the outer solar system in test_equip")
 target_compile_definitions(test_equip PRIVATE SOLAR_STEPS=${TFEM_EQUIP_SOLAR_STEPS})
 target_link_libraries(test_equip PRIVATE tfem_runtime solar_system_k2_gauss_2 dg_kepler_k2 dg_solar_system_k2
                       ${equip_steppers} GTest::gtest_main)
