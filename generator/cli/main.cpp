@@ -212,7 +212,8 @@ int main(int argc, char** argv) {
   const std::string quadrature_help =
       "gauss:N (N = 1.." + std::to_string(max_gauss_points) +
       "), midpoint, trapezoidal, exact (exact time integrals, (26)) or discrete-gradient (energy to round-off for any H: rule (47) for k = 1, "
-      "corrected k-point Gauss for k > 1; discrete-gradient:N: corrected N-point Gauss, N >= k)";
+      "corrected k-point Gauss for k > 1; discrete-gradient:N: corrected N-point Gauss, N >= k) or equip (k >= 2: "
+      "k-point Gauss with the EQUIP perturbation, H and the quadratic invariants together)";
   auto* gen = app.add_subcommand("gen", "write the generated stepper header for a model");
   gen->add_option("model", model_path, "model file (TOML)")->required();
   gen->add_option("--k", k_text, "polynomial degree k >= 1 (default: [scene] k, else 1)");
