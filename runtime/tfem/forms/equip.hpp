@@ -36,7 +36,7 @@
 // converged stages (and at most equip_max_restarts of those), |alpha| <= 1/4.
 //
 // Known limit: for s = 3 the slope is often below what the difference quotients resolve;
-// then alpha is 0 (Gauss) or stale, H is kept only to ~1e-11 over 1e5 Kepler steps and the
+// then alpha is 0 (Gauss) or stale, H is kept only to 5e-12 over 1e5 Kepler steps and the
 // pendulum's order measures 4.7, not 6 (docs/energy-exact.md). A slope from the Hessian
 // (gradient_hessian) instead of differences of gradients is the fix to try.
 #pragma once
