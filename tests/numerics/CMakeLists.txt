@@ -34,14 +34,15 @@ foreach(case 5:discrete-gradient 6:discrete-gradient 1:discrete-gradient:2 2:dis
                    ITERATION fixed-point)
   list(APPEND dg_steppers dg_pendulum_k${k}_${rule_id})
 endforeach()
-# equip (test_equip.cpp, its own executable): fixed-point headers (the only iteration it has).
+# equip (test_equip.cpp, its own executable): headers with gradient_hessian, from which the
+# runtime takes alpha's slope for k >= 3 (forms/equip.hpp); the fixed point is still the
+# only iteration offered.
 set(equip_steppers "")
 foreach(case kepler:2 solar_system:2 pendulum:2 pendulum:3 pendulum:4)
   string(REPLACE ":" ";" parts "${case}")
   list(GET parts 0 model)
   list(GET parts 1 k)
-  tfem_add_stepper(equip_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE equip
-                   ITERATION fixed-point)
+  tfem_add_stepper(equip_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE equip)
   list(APPEND equip_steppers equip_${model}_k${k})
 endforeach()
 add_executable(test_equip test_equip.cpp)

@@ -26,10 +26,10 @@
 
 namespace {
 
-using kepler_equip = tfem_generated::kepler_k2_equip_fixed_point::scheme;
+using kepler_equip = tfem_generated::kepler_k2_equip::scheme;
 using kepler_gauss = tfem_generated::kepler_k2_gauss_2::scheme;
 using kepler_dg = tfem_generated::kepler_k2_discrete_gradient::scheme;
-using solar_equip = tfem_generated::solar_system_k2_equip_fixed_point::scheme;
+using solar_equip = tfem_generated::solar_system_k2_equip::scheme;
 using solar_gauss = tfem_generated::solar_system_k2_gauss_2::scheme;
 using solar_dg = tfem_generated::solar_system_k2_discrete_gradient::scheme;
 
@@ -163,17 +163,16 @@ double slope(const std::vector<double>& hs, double plateau = 1e-11) {
 
 // k = 2 and 4: measured 3.965 (h = 0.16 .. 0.02) and 7.804 (h = 0.32 .. 0.1).
 TEST(Equip, EndPointOrderIs2k) {
-  EXPECT_NEAR(slope<tfem_generated::pendulum_k2_equip_fixed_point::scheme>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
-  EXPECT_NEAR(slope<tfem_generated::pendulum_k4_equip_fixed_point::scheme>({0.32, 0.24, 0.16, 0.12, 0.1}), 8.0, 0.2);
+  EXPECT_NEAR(slope<tfem_generated::pendulum_k2_equip::scheme>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
+  EXPECT_NEAR(slope<tfem_generated::pendulum_k4_equip::scheme>({0.32, 0.24, 0.16, 0.12, 0.1}), 8.0, 0.2);
 }
 
-// k = 3 does NOT reach its order yet: measured 4.67 over h = 0.16 .. 0.04, with alpha
-// scattered from -4.6e-2 to 2e-4 and element energy defects up to 2.3e-11 (h = 0.04): the
-// slope of f in alpha is too small for the difference quotients of forms/equip.hpp to resolve
-// (docs/energy-exact.md, "equip: what is missing"). Disabled so that the suite passes; it is
-// the test a fix must make pass.
+// k = 3 does NOT reach its order yet: measured 4.67 over h = 0.16 .. 0.04 (the same with the
+// slope from the Hessians as from difference quotients), alpha scattered from -4.6e-2 to 2e-4
+// at h = 0.04. Why is not found (docs/energy-exact.md, "What is missing"). Disabled so that the
+// suite passes; it is the test a fix must make pass.
 TEST(Equip, DISABLED_EndPointOrderIs6ForK3) {
-  EXPECT_NEAR(slope<tfem_generated::pendulum_k3_equip_fixed_point::scheme>({0.16, 0.12, 0.08, 0.06, 0.04}), 6.0, 0.2);
+  EXPECT_NEAR(slope<tfem_generated::pendulum_k3_equip::scheme>({0.16, 0.12, 0.08, 0.06, 0.04}), 6.0, 0.2);
 }
 
 TEST(Equip, OnlyTheFixedPointIsOffered) {

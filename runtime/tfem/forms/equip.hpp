@@ -35,13 +35,15 @@
 // the smallest |alpha| that brings f within it, steps larger than the sweep's change only on
 // converged stages (and at most equip_max_restarts of those), |alpha| <= 1/4.
 //
-// Known limit: for s = 3 the slope is often below what the difference quotients resolve;
-// then alpha is 0 (Gauss) or stale, H is kept only to 5e-12 over 1e5 Kepler steps and the
-// pendulum's order measures 4.7, not 6 (docs/energy-exact.md). A slope from the Hessian
-// (gradient_hessian) instead of differences of gradients is the fix to try.
+// For s = 3 the slope is often ~1e-7 of the terms of its dot product, below what difference
+// quotients resolve (then alpha stayed 0 or stale, H was kept only to 5e-12 over 1e5 Kepler
+// steps); so for s >= 3 V and the slope come from the Hessians (gradient_hessian) where the
+// header has them, i.e. not in a fixed-point-only header (docs/energy-exact.md).
 #pragma once
 #include <cmath>
 #include <utility>
+
+#include <tfem/scheme_traits.hpp>
 
 #include "inline.hpp"
 #include "stage_form.hpp"
@@ -159,50 +161,85 @@ TFEM_FORMS_INLINE int equip_stage_fixed_point_map(const typename S::parameters& 
     for (int j = 0; j < nu; ++j) e.V[j] = psi[j];
   const double* V = e.V;
   if (e.updates < equip_updates_per_element) {
-    // One Neumann iteration V <- Phi'(y) V + Psi, and the slope f'(y) V, from the gradients
-    // at y + eps V (difference quotients; eps V of 2^-20 of the state's size: f and Phi are
-    // smooth, and V only steers the sweeps, it does not change their fixed point).
-    double vmax = 0.0, zmax = 0.0;
-    for (int j = 0; j < nu; ++j) vmax = std::fmax(vmax, std::fabs(V[j]));
-    for (int i = 0; i < ns; ++i) zmax = std::fmax(zmax, std::fabs(z1[i]));
-    if (vmax > 0.0) {
-      const double eps = 0x1p-20 * std::fmax(zmax, size) / vmax;
-      double y2[nu], G2[nq][ns], phi2[nu], psi2[nu], d2[ns];
-      for (int j = 0; j < nu; ++j) y2[j] = y[j] + eps * V[j];
-      if (stage_gradients<S>(P, z1, y2, G2) == 0) {
-        stage_map_from_gradients<S>(h, G2, phi2);
-        equip_psi<S>(h, G2, psi2);
-        equip_end_increment<S>(h, G2, d2);
-        // f'(y) V = grad H(z_end) . d z_end / d alpha, with d z_end from the gradients: not as a
-        // difference of H, whose rounding (~eps |H|) swamps the slope for s = 3 (Kepler
-        // e = 0.6, h = 0.02: slope ~1e-13, while H's rounding over eps is ~1e-15 / 1e-4).
-        double z_end[ns], g_end[ns];
-        for (int i = 0; i < ns; ++i) z_end[i] = z1[i] + (e.d_end[i] - c[i]);
-        // The dot product's terms are ~1e-6 off (the difference quotient's O(eps V) error); a
-        // slope below 1e-3 of their sum is not resolved and counts as 0 (unreliable): once
-        // measured consistently but wrong (3.6e-13, s = 3), it walked alpha to 0.13.
-        double s = NAN;
-        if (S::gradient(P, z_end, g_end) == 0) {
-          s = 0.0;
-          double terms = 0.0;
-          for (int i = 0; i < ns; ++i) {
-            s += g_end[i] * (d2[i] - e.d_end[i]);
-            terms += std::fabs(g_end[i] * (d2[i] - e.d_end[i]));
-          }
-          s = std::fabs(s) >= 1e-3 * terms ? s / eps : 0.0;
+    // One Neumann iteration V <- Phi'(y) V + Psi, and the slope f'(y) V: Phi'(y) V and
+    // dz = d z_end along V from the Hessians at the stages where the header has them
+    // (gradient_hessian), else from the gradients at y + eps V (difference quotients; eps V of
+    // 2^-20 of the state's size: f and Phi are smooth, and V only steers the sweeps, it does
+    // not change their fixed point).
+    double dphi[nu], dz[ns];
+    bool have = false;
+    // How far below the terms of grad H . dz the slope is still resolved: the difference
+    // quotient's terms are ~1e-6 off (its O(eps V) error), and a slope below 1e-3 of their sum,
+    // measured consistently but wrong (3.6e-13, s = 3), once walked alpha to 0.13; the
+    // Hessian's products are off by their rounding only.
+    double resolved = 1e-3;
+    // The Hessians for s >= 3 only: for s = 2 the difference quotients resolve the slope, and
+    // with the Hessian's the angular momentum of Kepler (e = 0.6, h = 0.02, 1e5 steps) drifted
+    // to 1.2e-12 instead of 1.2e-14 (H the same, 7.8e-14 against 5.9e-14); not explained yet.
+    if constexpr (has_gradient_hessian<S>::value && S::n_quad >= 3) {
+      double G2[nq][ns], hs[nq][hessian_slots<S>], HV[nq][ns], psi2[nu];
+      bool ok = true;
+      for (int m = 0; m < nq && ok; ++m) {
+        double zm[ns];
+        for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
+        ok = S::gradient_hessian(P, zm, G2[m], hs[m]) == 0;
+        for (int i = 0; i < ns; ++i) HV[m][i] = 0.0;
+        for (int q = 0; q < S::n_hessian; ++q)
+          HV[m][S::hessian_pattern[q][0]] += hs[m][q] * V[m * ns + S::hessian_pattern[q][1]];
+      }
+      if (ok) {
+        stage_map_from_gradients<S>(h, HV, dphi);
+        equip_psi<S>(h, HV, psi2);
+        for (int j = 0; j < nu; ++j) dphi[j] += e.alpha * psi2[j];
+        equip_end_increment<S>(h, HV, dz);
+        have = true;
+        resolved = 1e-10;
+      }
+    } else {
+      double vmax = 0.0, zmax = 0.0;
+      for (int j = 0; j < nu; ++j) vmax = std::fmax(vmax, std::fabs(V[j]));
+      for (int i = 0; i < ns; ++i) zmax = std::fmax(zmax, std::fabs(z1[i]));
+      if (vmax > 0.0) {
+        const double eps = 0x1p-20 * std::fmax(zmax, size) / vmax;
+        double y2[nu], G2[nq][ns], phi2[nu], psi2[nu], d2[ns];
+        for (int j = 0; j < nu; ++j) y2[j] = y[j] + eps * V[j];
+        if (stage_gradients<S>(P, z1, y2, G2) == 0) {
+          stage_map_from_gradients<S>(h, G2, phi2);
+          equip_psi<S>(h, G2, psi2);
+          equip_end_increment<S>(h, G2, d2);
+          for (int j = 0; j < nu; ++j) dphi[j] = (phi2[j] + e.alpha * psi2[j] - phi[j]) / eps;
+          for (int i = 0; i < ns; ++i) dz[i] = (d2[i] - e.d_end[i]) / eps;
+          have = true;
         }
-        double Vn[nu];
-        bool finite = std::isfinite(s);
-        for (int j = 0; j < nu; ++j) {
-          Vn[j] = (phi2[j] + e.alpha * psi2[j] - phi[j]) / eps + psi[j];
-          finite = finite && std::isfinite(Vn[j]);
+      }
+    }
+    if (have) {
+      // f'(y) V = grad H(z_end) . dz: not as a difference of H, whose rounding (~eps |H|)
+      // swamps the slope for s = 3 (Kepler e = 0.6, h = 0.02: slope ~1e-13, while H's rounding
+      // over eps is ~1e-15 / 1e-4). A slope not resolved counts as 0 (unreliable).
+      double z_end[ns], g_end[ns];
+      for (int i = 0; i < ns; ++i) z_end[i] = z1[i] + (e.d_end[i] - c[i]);
+      double s = NAN;
+      if (S::gradient(P, z_end, g_end) == 0) {
+        s = 0.0;
+        double terms = 0.0;
+        for (int i = 0; i < ns; ++i) {
+          s += g_end[i] * dz[i];
+          terms += std::fabs(g_end[i] * dz[i]);
         }
-        if (finite) {
-          e.last_slope = e.updates > 0 ? e.slope : 0.0;
-          e.slope = s;
-          for (int j = 0; j < nu; ++j) e.Vs[j] = V[j], e.V[j] = Vn[j];
-          ++e.updates;
-        }
+        if (!(std::fabs(s) >= resolved * terms)) s = 0.0;
+      }
+      double Vn[nu];
+      bool finite = std::isfinite(s);
+      for (int j = 0; j < nu; ++j) {
+        Vn[j] = dphi[j] + psi[j];
+        finite = finite && std::isfinite(Vn[j]);
+      }
+      if (finite) {
+        e.last_slope = e.updates > 0 ? e.slope : 0.0;
+        e.slope = s;
+        for (int j = 0; j < nu; ++j) e.Vs[j] = V[j], e.V[j] = Vn[j];
+        ++e.updates;
       }
     }
   }
