@@ -98,7 +98,7 @@ void add_tfem_reversible_tasks(const Problem& problem, const typename Scheme::pa
     char setting[32];
     std::snprintf(setting, sizeof setting, "h0=%.4g", h0);
     task t;
-    t.method = tfem_method_name<Scheme>(variant.empty() ? "reversible steps" : variant + ", reversible steps");
+    t.method = tfem_method_name<Scheme>(variant.empty() ? "reversible steps" : variant + " / reversible steps");
     t.setting = setting;
     t.is_tfem = true;
     t.run = [problem, P, T, h0](bool monitor) {
