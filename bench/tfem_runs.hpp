@@ -54,6 +54,31 @@ inline void record_counts(const tfem::integrate_result& r, run_outcome& o) {
   o.steps_newton = long(by_kind[int(iteration::newton)]);
 }
 
+// One run from the hand-written problem's initial state (the peers' and the reference's
+// starting point) with a fresh stepper of parameters P: integrate(stepper, z, observe) steps
+// it and returns the integrate_result; the outcome gets the counts, the end state, the step
+// size range and, if monitor, max |H_n - H_0|.
+template <class Scheme, class Problem, class Integrate>
+run_outcome run_from_problem(const Problem& problem, const typename Scheme::parameters& P, bool monitor,
+                             Integrate&& integrate) {
+  tfem::cg_stepper<Scheme> stepper(P);
+  typename tfem::cg_stepper<Scheme>::state_type z;
+  const auto z0 = problem.initial_state();
+  for (int i = 0; i < Problem::n_state; ++i) z[i] = z0[i];
+  run_outcome o;
+  const double H0 = problem.energy(z.data());
+  auto observe = [&](const auto& x, double) {
+    if (monitor) o.energy_error = std::fmax(o.energy_error, std::fabs(problem.energy(x.data()) - H0));
+  };
+  const tfem::integrate_result r = integrate(stepper, z, observe);
+  record_counts(r, o);
+  o.z_end.assign(z.data(), z.data() + z.size());
+  o.rejected = long(r.rejected);
+  o.h_min = r.h_min_used;
+  o.h_max = r.h_max_used;
+  return o;
+}
+
 template <class Scheme, class Problem>
 void add_tfem_tasks(const Problem& problem, double T, const std::vector<long>& counts, std::vector<task>& out,
                     const std::string& variant = "") {
@@ -102,21 +127,9 @@ void add_tfem_reversible_tasks(const Problem& problem, const typename Scheme::pa
     t.setting = setting;
     t.is_tfem = true;
     t.run = [problem, P, T, h0](bool monitor) {
-      tfem::cg_stepper<Scheme> stepper(P);
-      typename tfem::cg_stepper<Scheme>::state_type z;
-      const auto z0 = problem.initial_state();
-      for (int i = 0; i < Problem::n_state; ++i) z[i] = z0[i];
-      run_outcome o;
-      const double H0 = problem.energy(z.data());
-      auto observe = [&](const auto& x, double) {
-        if (monitor) o.energy_error = std::fmax(o.energy_error, std::fabs(problem.energy(x.data()) - H0));
-      };
-      const auto r = tfem::integrate_reversible(stepper, z, 0.0, T, h0, observe);
-      record_counts(r, o);
-      o.z_end.assign(z.data(), z.data() + z.size());
-      o.h_min = r.h_min_used;
-      o.h_max = r.h_max_used;
-      return o;
+      return run_from_problem<Scheme>(problem, P, monitor, [&](auto& stepper, auto& z, auto& observe) {
+        return tfem::integrate_reversible(stepper, z, 0.0, T, h0, observe);
+      });
     };
     out.push_back(std::move(t));
   }
@@ -137,22 +150,9 @@ void add_tfem_adaptive_tasks(const Problem& problem, const typename Scheme::para
     t.setting = setting;
     t.is_tfem = true;
     t.run = [problem, P, T, tol](bool monitor) {
-      tfem::cg_stepper<Scheme> stepper(P);
-      typename tfem::cg_stepper<Scheme>::state_type z;
-      const auto z0 = problem.initial_state();
-      for (int i = 0; i < Problem::n_state; ++i) z[i] = z0[i];
-      run_outcome o;
-      const double H0 = problem.energy(z.data());
-      auto observe = [&](const auto& x, double) {
-        if (monitor) o.energy_error = std::fmax(o.energy_error, std::fabs(problem.energy(x.data()) - H0));
-      };
-      const auto r = tfem::integrate_adaptive(stepper, z, 0.0, T, 1e-3, tfem::step_tolerances{tol, tol}, observe);
-      record_counts(r, o);
-      o.z_end.assign(z.data(), z.data() + z.size());
-      o.rejected = long(r.rejected);
-      o.h_min = r.h_min_used;
-      o.h_max = r.h_max_used;
-      return o;
+      return run_from_problem<Scheme>(problem, P, monitor, [&](auto& stepper, auto& z, auto& observe) {
+        return tfem::integrate_adaptive(stepper, z, 0.0, T, 1e-3, tfem::step_tolerances{tol, tol}, observe);
+      });
     };
     out.push_back(std::move(t));
   }

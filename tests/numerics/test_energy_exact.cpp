@@ -24,7 +24,7 @@
 #include "pendulum_k2_gauss_2.hpp"
 #include "dg_solar_system_k2.hpp"
 #include "energy_run.hpp"
-#include "pendulum_exact.hpp"
+#include "pendulum_order.hpp"
 
 namespace {
 
@@ -42,40 +42,11 @@ using pendulum2_n3 = tfem_generated::pendulum_k2_discrete_gradient_3_fixed_point
 // The conservation tests' bound: |H_n - H_0| <= 1e-13 max(1, |H_0|).
 double bound(double H0) { return 1e-13 * std::fmax(1.0, std::fabs(H0)); }
 
-template <class S>
-double end_error(double h) {
-  tfem::cg_stepper<S> stepper;
-  typename tfem::cg_stepper<S>::state_type z;
-  S::initial_state(stepper.parameters(), z.data());
-  const auto r = tfem::integrate_const(stepper, z, 0.0, 8.0, h, [](const auto&, double) {});
-  EXPECT_TRUE(r.ok()) << "h = " << h << ": " << r.message();
-  const tfem_test::pendulum_exact exact;
-  return std::fmax(std::fabs(z[0] - exact.q(8.0)), std::fabs(z[1] - exact.p(8.0)));
-}
-
-// The fitted slope over the steps whose error is above `plateau`.
-template <class S>
-double slope(const std::vector<double>& hs, double plateau = 1e-11) {
-  std::vector<double> x, y;
-  for (double h : hs) {
-    const double e = end_error<S>(h);
-    std::printf("  %s k = %d, h = %g: end-point error %.3g\n", S::quadrature_name, S::k, h, e);
-    if (e > plateau) {  // above the round-off plateau
-      x.push_back(h);
-      y.push_back(e);
-    }
-  }
-  EXPECT_GE(x.size(), 3u);
-  const double s = tfem_test::fitted_slope(x, y);
-  std::printf("%s k = %d, pendulum T = 8: fitted end-point slope %.3f (h = %g .. %g)\n", S::quadrature_name, S::k,
-              s, x.front(), x.back());
-  return s;
-}
 
 TEST(EnergyExact, EndPointOrderIs2k) {
-  EXPECT_NEAR(slope<pendulum2>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
-  EXPECT_NEAR(slope<pendulum3>({0.08, 0.06, 0.04, 0.03}), 6.0, 0.2);
-  EXPECT_NEAR(slope<pendulum4>({0.16, 0.12, 0.1, 0.08}), 8.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum2>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum3>({0.08, 0.06, 0.04, 0.03}), 6.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum4>({0.16, 0.12, 0.1, 0.08}), 8.0, 0.2);
 }
 
 // k = 1 (the rule (47)) and k = 5, 6: with them every k = 1..6. For k = 5, 6 the steps run
@@ -87,18 +58,18 @@ TEST(EnergyExact, EndPointOrderIs2k) {
 // plateau comes first.
 // Asserted: within 0.8 of 2k, which still catches a lost order (2k - 2).
 TEST(EnergyExact, EndPointOrderIs2kForK1K5K6) {
-  EXPECT_NEAR(slope<pendulum1>({0.1, 0.05, 0.02, 0.01, 0.005}), 2.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum1>({0.1, 0.05, 0.02, 0.01, 0.005}), 2.0, 0.2);
   std::vector<double> hs;
   for (const int n : {32, 36, 40, 44, 50, 56, 64, 72, 80, 90, 100}) hs.push_back(8.0 / n);
-  EXPECT_NEAR(slope<pendulum5>(hs, 1e-13), 10.0, 0.8);
-  EXPECT_NEAR(slope<pendulum6>(hs, 1e-13), 12.0, 0.8);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum5>(hs, 1e-13), 10.0, 0.8);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum6>(hs, 1e-13), 12.0, 0.8);
 }
 
 // discrete-gradient:N with N = k + 1 (cG(k) with N Gauss points, HBVM(k, N), corrected): the
 // order stays 2k.
 TEST(EnergyExact, MorePointsKeepTheOrder2k) {
-  EXPECT_NEAR(slope<pendulum1_n2>({0.1, 0.05, 0.02, 0.01, 0.005}), 2.0, 0.2);
-  EXPECT_NEAR(slope<pendulum2_n3>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum1_n2>({0.1, 0.05, 0.02, 0.01, 0.005}), 2.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<pendulum2_n3>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
 }
 
 template <class S>

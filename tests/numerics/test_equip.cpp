@@ -21,7 +21,7 @@
 #include "equip_pendulum_k4.hpp"
 #include "equip_solar_system_k2.hpp"
 #include "kepler_k2_gauss_2.hpp"
-#include "pendulum_exact.hpp"
+#include "pendulum_order.hpp"
 #include "solar_system_k2_gauss_2.hpp"
 
 namespace {
@@ -132,39 +132,11 @@ TEST(Equip, OuterSolarSystemKeepsHAndAngularMomentum) {
   EXPECT_GE(d.L, 1e-12);
 }
 
-template <class S>
-double end_error(double h) {
-  tfem::cg_stepper<S> stepper;
-  typename tfem::cg_stepper<S>::state_type z;
-  S::initial_state(stepper.parameters(), z.data());
-  const auto r = tfem::integrate_const(stepper, z, 0.0, 8.0, h, [](const auto&, double) {});
-  EXPECT_TRUE(r.ok()) << "h = " << h << ": " << r.message();
-  const tfem_test::pendulum_exact exact;
-  return std::fmax(std::fabs(z[0] - exact.q(8.0)), std::fabs(z[1] - exact.p(8.0)));
-}
-
-template <class S>
-double slope(const std::vector<double>& hs, double plateau = 1e-11) {
-  std::vector<double> x, y;
-  for (double h : hs) {
-    const double e = end_error<S>(h);
-    std::printf("  %s k = %d, h = %g: end-point error %.3g\n", S::quadrature_name, S::k, h, e);
-    if (e > plateau) {
-      x.push_back(h);
-      y.push_back(e);
-    }
-  }
-  EXPECT_GE(x.size(), 3u);
-  const double s = tfem_test::fitted_slope(x, y);
-  std::printf("%s k = %d, pendulum T = 8: fitted end-point slope %.3f (h = %g .. %g)\n", S::quadrature_name, S::k, s,
-              x.front(), x.back());
-  return s;
-}
 
 // k = 2 and 4: measured 3.965 (h = 0.16 .. 0.02) and 7.804 (h = 0.32 .. 0.1).
 TEST(Equip, EndPointOrderIs2k) {
-  EXPECT_NEAR(slope<tfem_generated::pendulum_k2_equip::scheme>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
-  EXPECT_NEAR(slope<tfem_generated::pendulum_k4_equip::scheme>({0.32, 0.24, 0.16, 0.12, 0.1}), 8.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<tfem_generated::pendulum_k2_equip::scheme>({0.16, 0.08, 0.04, 0.02}), 4.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<tfem_generated::pendulum_k4_equip::scheme>({0.32, 0.24, 0.16, 0.12, 0.1}), 8.0, 0.2);
 }
 
 // k = 3 does NOT reach its order yet: measured 4.67 over h = 0.16 .. 0.04 (the same with the
@@ -172,7 +144,7 @@ TEST(Equip, EndPointOrderIs2k) {
 // at h = 0.04. Why is not found (docs/energy-exact.md, "What is missing"). Disabled so that the
 // suite passes; it is the test a fix must make pass.
 TEST(Equip, DISABLED_EndPointOrderIs6ForK3) {
-  EXPECT_NEAR(slope<tfem_generated::pendulum_k3_equip::scheme>({0.16, 0.12, 0.08, 0.06, 0.04}), 6.0, 0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order<tfem_generated::pendulum_k3_equip::scheme>({0.16, 0.12, 0.08, 0.06, 0.04}), 6.0, 0.2);
 }
 
 TEST(Equip, OnlyTheFixedPointIsOffered) {
