@@ -30,7 +30,8 @@ target_include_directories(bench_step PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # tfem_bench: the work-precision study (`tfem bench`), against Boost.Odeint (headers) and
 # SUNDIALS CVODE (libsundials-dev 6.x). Its steppers are generated at build time like a
-# user's, from the model files: cG(k) + gauss:k for k = 1..6 and the k = 1 variants.
+# user's, from the model files: cG(k) + gauss:k for k = 1..8 (1..6 for the solar system) and
+# the k = 1 variants.
 find_package(Boost 1.70 QUIET)
 find_path(SUNDIALS_CVODE_INCLUDE cvode/cvode.h)
 find_library(SUNDIALS_CVODE_LIB sundials_cvode)
@@ -38,7 +39,7 @@ find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial)
 if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NVECSERIAL_LIB)
   set(wp_steppers "")
   foreach(model pendulum double_pendulum)
-    foreach(k 1 2 3 4 5 6)
+    foreach(k 1 2 3 4 5 6 7 8)
       tfem_add_stepper(wp_${model}_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE gauss:${k})
       list(APPEND wp_steppers wp_${model}_k${k}_gauss_${k})
     endforeach()
@@ -50,7 +51,7 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
   endforeach()
   # Kepler (e = 0.6) and the outer solar system: Gauss only. The solar system's k = 2 is the
   # stepper of `--only fixed-point` below (each solar system header compiles in ~10 s).
-  foreach(k 1 2 3 4 5 6)
+  foreach(k 1 2 3 4 5 6 7 8)
     tfem_add_stepper(wp_kepler_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/kepler.toml K ${k} QUADRATURE gauss:${k})
     list(APPEND wp_steppers wp_kepler_k${k}_gauss_${k})
   endforeach()

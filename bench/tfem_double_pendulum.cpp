@@ -1,4 +1,4 @@
-// tfem's schemes on the double pendulum (natural form): cG(k) + gauss:k for k = 1..6 and
+// tfem's schemes on the double pendulum (natural form): cG(k) + gauss:k for k = 1..8 and
 // the k = 1 variants midpoint and discrete-gradient (no `exact` rule: H is not separable).
 // Step densities are higher than for the pendulum: the lower link whips round fast.
 #include "problems.hpp"
@@ -11,6 +11,8 @@
 #include "wp_double_pendulum_k4_gauss_4.hpp"
 #include "wp_double_pendulum_k5_gauss_5.hpp"
 #include "wp_double_pendulum_k6_gauss_6.hpp"
+#include "wp_double_pendulum_k7_gauss_7.hpp"
+#include "wp_double_pendulum_k8_gauss_8.hpp"
 
 namespace bench {
 
@@ -30,6 +32,8 @@ void add_tfem_double_pendulum_tasks(const test_case& c, const sweep_options& opt
   add_tfem_tasks<g::double_pendulum_k4_gauss_4::scheme>(p, c.T, counts(4, 512, r), out);
   add_tfem_tasks<g::double_pendulum_k5_gauss_5::scheme>(p, c.T, counts(4, 256, r), out);
   add_tfem_tasks<g::double_pendulum_k6_gauss_6::scheme>(p, c.T, counts(4, 256, r), out);
+  add_tfem_tasks<g::double_pendulum_k7_gauss_7::scheme>(p, c.T, counts(4, 256, r), out);
+  add_tfem_tasks<g::double_pendulum_k8_gauss_8::scheme>(p, c.T, counts(4, 256, r), out);
 }
 
 }  // namespace bench

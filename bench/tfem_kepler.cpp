@@ -1,5 +1,5 @@
 // tfem's schemes on the Kepler problem, e = 0.6 (models/kepler.toml, Hamiltonian form):
-// cG(k) + gauss:k for k = 1..6 (order 2k). With uniform steps the pericentre (speed 2,
+// cG(k) + gauss:k for k = 1..8 (order 2k). With uniform steps the pericentre (speed 2,
 // r = 0.4) sets the step the whole orbit pays for; step counts per order run from visibly
 // inaccurate down to round-off. For k = 4..6 also time-symmetric steps proportional to the
 // model's time scale r^(3/2) (integrate_reversible): 8x longer at the apocentre than at the
@@ -12,6 +12,8 @@
 #include "wp_kepler_k4_gauss_4.hpp"
 #include "wp_kepler_k5_gauss_5.hpp"
 #include "wp_kepler_k6_gauss_6.hpp"
+#include "wp_kepler_k7_gauss_7.hpp"
+#include "wp_kepler_k8_gauss_8.hpp"
 
 namespace bench {
 
@@ -28,6 +30,8 @@ void add_tfem_kepler_tasks(const test_case& c, const sweep_options& opt, std::ve
   add_tfem_tasks<g::kepler_k4_gauss_4::scheme>(p, c.T, counts(4, 256, r), out);
   add_tfem_tasks<g::kepler_k5_gauss_5::scheme>(p, c.T, counts(4, 128, r), out);
   add_tfem_tasks<g::kepler_k6_gauss_6::scheme>(p, c.T, counts(4, 128, r), out);
+  add_tfem_tasks<g::kepler_k7_gauss_7::scheme>(p, c.T, counts(4, 128, r), out);
+  add_tfem_tasks<g::kepler_k8_gauss_8::scheme>(p, c.T, counts(4, 128, r), out);
   // h0 is the step at the pericentre, where the orbit starts: 0.12 there makes about 150
   // steps over 10 periods, 0.005 about 3500.
   const std::vector<double> first_steps = geometric(0.12, 0.005, opt.quick ? 2.0 : std::sqrt(2.0));

@@ -1,4 +1,4 @@
-// tfem's schemes on the pendulum: cG(k) + gauss:k for k = 1..6 (order 2k), and the k = 1
+// tfem's schemes on the pendulum: cG(k) + gauss:k for k = 1..8 (order 2k), and the k = 1
 // variants midpoint, discrete-gradient and exact (energy-conserving, order 2). Step counts
 // per order run from visibly inaccurate down to round-off; --quick keeps every other one.
 #include "problems.hpp"
@@ -12,6 +12,8 @@
 #include "wp_pendulum_k4_gauss_4.hpp"
 #include "wp_pendulum_k5_gauss_5.hpp"
 #include "wp_pendulum_k6_gauss_6.hpp"
+#include "wp_pendulum_k7_gauss_7.hpp"
+#include "wp_pendulum_k8_gauss_8.hpp"
 
 namespace bench {
 
@@ -33,6 +35,8 @@ void add_tfem_pendulum_tasks(const test_case& c, const sweep_options& opt, std::
   add_tfem_tasks<g::pendulum_k4_gauss_4::scheme>(p, c.T, counts(2, 128, r), out);
   add_tfem_tasks<g::pendulum_k5_gauss_5::scheme>(p, c.T, counts(2, 64, r), out);
   add_tfem_tasks<g::pendulum_k6_gauss_6::scheme>(p, c.T, counts(2, 64, r), out);
+  add_tfem_tasks<g::pendulum_k7_gauss_7::scheme>(p, c.T, counts(2, 64, r), out);
+  add_tfem_tasks<g::pendulum_k8_gauss_8::scheme>(p, c.T, counts(2, 64, r), out);
 }
 
 }  // namespace bench
