@@ -54,9 +54,10 @@ void run_generated(double h_known, long n, const tfem::newton_options& options, 
 }
 
 template <class Problem>
-void run_hand(double h_known, long n, leg& out) {
+void run_hand(double h_known, long n, bool runtime_rule, leg& out) {
   const double h = opaque(h_known);
   hand_fixed_point_gauss<Problem, 2> stepper;
+  stepper.runtime_rule = runtime_rule;
   constexpr int nd = Problem::ndof;
   double q[nd], v[nd];
   stepper.problem().initial(q, v);
@@ -80,13 +81,14 @@ double max_abs_difference(const std::vector<double>& a, const std::vector<double
 }
 
 template <class Scheme, class Problem>
-fixed_point_row compare(const char* problem, double h, long n, const sweep_options& opt) {
+fixed_point_row compare(const char* problem, double h, long n, const sweep_options& opt, bool runtime_rule = false) {
   tfem::newton_options options;
   fixed_point_row row;
   row.problem = problem;
   row.generated = std::string("cG(2) gauss:2, ") + Scheme::form;
   row.h = h;
   row.steps = n;
+  row.hand_rule = runtime_rule ? "tfem's" : "GNI_IRK2's";
   if (!select_iteration(options, iteration::fixed_point)) {
     row.iteration = "newton (no fixed point in this runtime)";
   } else if (!stepper_supports<tfem::cg_stepper<Scheme>>(iteration::fixed_point)) {
@@ -99,13 +101,13 @@ fixed_point_row compare(const char* problem, double h, long n, const sweep_optio
   // A first, untimed run of each gives the counts and the final states; then the timings,
   // alternating.
   run_generated<Scheme>(h, n, options, gen);
-  run_hand<Problem>(h, n, hand);
+  run_hand<Problem>(h, n, runtime_rule, hand);
   for (int r = 0; r < opt.repetitions; ++r) {
     leg scratch;
     gen.seconds = std::fmin(gen.seconds, cpu_seconds_per_run([&] { run_generated<Scheme>(h, n, options, scratch); }, 1,
                                                              opt.min_seconds));
     hand.seconds =
-        std::fmin(hand.seconds, cpu_seconds_per_run([&] { run_hand<Problem>(h, n, scratch); }, 1, opt.min_seconds));
+        std::fmin(hand.seconds, cpu_seconds_per_run([&] { run_hand<Problem>(h, n, runtime_rule, scratch); }, 1, opt.min_seconds));
   }
   row.generated_ns_per_step = 1e9 * gen.seconds / double(n);
   row.hand_ns_per_step = 1e9 * hand.seconds / double(n);
@@ -143,19 +145,21 @@ void write_markdown(const std::vector<fixed_point_row>& rows, const sweep_option
         "models/solar_system.toml (18 coordinates), generated in the eliminated form (the default)\n"
         "and with `--form full` (a natural system: Jacobi-style sweeps of (q, p)).\n"
         "ratio = generated / hand-written ns per step; per sweep = the same per fixed-point sweep.\n"
-        "|dq|, |dp|: max-norm difference of the final states (p = M v for the hand-written one).\n\n"
-        "| problem | generated | iteration | h | steps | generated ns/step | sweeps/step | hand-written ns/step | sweeps/step | ratio | ratio per sweep | \\|dq\\| | \\|dp\\| |\n"
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "|dq|, |dp|: max-norm difference of the final states (p = M v for the hand-written one).\n"
+        "*stop*: the hand-written leg's stopping rule, GNI_IRK2's (floor eps max(1, |q_0|)) or\n"
+        "tfem's (floor 4 eps |Z|, the runtime's detail::reached_roundoff), for equal sweeps.\n\n"
+        "| problem | generated | iteration | h | steps | generated ns/step | sweeps/step | hand-written stop | hand-written ns/step | sweeps/step | ratio | ratio per sweep | \\|dq\\| | \\|dp\\| |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   char line[768];
   for (const auto& r : rows) {
     const double ratio = r.generated_ns_per_step / r.hand_ns_per_step;
     const double per_sweep = r.generated_sweeps_per_step > 0 && r.hand_sweeps_per_step > 0
                                  ? ratio * r.hand_sweeps_per_step / r.generated_sweeps_per_step
                                  : NAN;
-    std::snprintf(line, sizeof line, "| %s | %s | %s%s | %g | %ld | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f | %.1e | %.1e |\n",
+    std::snprintf(line, sizeof line, "| %s | %s | %s%s | %g | %ld | %.1f | %.2f | %s | %.1f | %.2f | %.2f | %.2f | %.1e | %.1e |\n",
                   r.problem.c_str(), r.generated.c_str(), r.iteration.c_str(),
                   r.generated_ok && r.hand_ok ? "" : " (a step FAILED)", r.h, r.steps, r.generated_ns_per_step,
-                  r.generated_sweeps_per_step, r.hand_ns_per_step, r.hand_sweeps_per_step, ratio, per_sweep,
+                  r.generated_sweeps_per_step, r.hand_rule.c_str(), r.hand_ns_per_step, r.hand_sweeps_per_step, ratio, per_sweep,
                   r.max_q_difference, r.max_p_difference);
     md << line;
   }
@@ -178,25 +182,28 @@ std::vector<fixed_point_row> compare_fixed_point(const sweep_options& opt, const
   }
   rows.push_back(compare<solar, solar_system_q>("solar_system", 10.0, solar_steps, opt));
   rows.push_back(compare<solar_full, solar_system_q>("solar_system", 10.0, solar_steps, opt));
+  // The same at equal sweeps: the hand-written leg with the runtime's stopping rule.
+  rows.push_back(compare<solar, solar_system_q>("solar_system", 10.0, solar_steps, opt, true));
+  rows.push_back(compare<solar_full, solar_system_q>("solar_system", 10.0, solar_steps, opt, true));
 
   std::ofstream csv(dir + "/fixed_point.csv");
   csv << "problem,generated,iteration,h,steps,generated_ns_per_step,generated_sweeps_per_step,"
-         "generated_iterations_per_step,handwritten_ns_per_step,handwritten_sweeps_per_step,ratio,"
+         "generated_iterations_per_step,handwritten_rule,handwritten_ns_per_step,handwritten_sweeps_per_step,ratio,"
          "max_q_difference,max_p_difference,ok\n";
   std::printf("\nfixed point: generated cG(2) gauss:2 vs hand-written GNI_IRK2-style Gauss 2, equal h:\n");
   for (const auto& r : rows) {
     const double ratio = r.generated_ns_per_step / r.hand_ns_per_step;
     const bool ok = r.generated_ok && r.hand_ok;
     char line[768];
-    std::snprintf(line, sizeof line, "%s,\"%s\",%s,%g,%ld,%.1f,%.3f,%.3f,%.1f,%.3f,%.3f,%.2e,%.2e,%d\n", r.problem.c_str(),
+    std::snprintf(line, sizeof line, "%s,\"%s\",%s,%g,%ld,%.1f,%.3f,%.3f,%s,%.1f,%.3f,%.3f,%.2e,%.2e,%d\n", r.problem.c_str(),
                   r.generated.c_str(), r.iteration.c_str(), r.h, r.steps, r.generated_ns_per_step,
-                  r.generated_sweeps_per_step, r.generated_iterations_per_step, r.hand_ns_per_step,
+                  r.generated_sweeps_per_step, r.generated_iterations_per_step, r.hand_rule.c_str(), r.hand_ns_per_step,
                   r.hand_sweeps_per_step, ratio, r.max_q_difference, r.max_p_difference, ok ? 1 : 0);
     csv << line;
     std::printf("  %-16s %-24s h %-5g %6ld steps  generated %8.1f ns/step (%5.2f sweeps, %4.2f solves)  "
-                "hand-written %8.1f ns/step (%5.2f sweeps)  ratio %.2f  |dq| %.1e |dp| %.1e%s\n",
+                "hand-written (%s stop) %8.1f ns/step (%5.2f sweeps)  ratio %.2f  |dq| %.1e |dp| %.1e%s\n",
                 r.problem.c_str(), r.generated.c_str(), r.h, r.steps, r.generated_ns_per_step,
-                r.generated_sweeps_per_step, r.generated_iterations_per_step, r.hand_ns_per_step,
+                r.generated_sweeps_per_step, r.generated_iterations_per_step, r.hand_rule.c_str(), r.hand_ns_per_step,
                 r.hand_sweeps_per_step, ratio, r.max_q_difference, r.max_p_difference, ok ? "" : "  (a step FAILED)");
     std::fflush(stdout);
   }

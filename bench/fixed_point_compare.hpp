@@ -14,6 +14,7 @@ struct fixed_point_row {
   std::string problem;    // e.g. "solar_system"
   std::string generated;  // the generated scheme and its form, e.g. "cG(2) gauss:2, eliminated"
   std::string iteration;  // the iteration the generated stepper ran
+  std::string hand_rule;  // the hand-written leg's stopping rule: "GNI_IRK2's" or "tfem's"
   double h = 0.0;
   long steps = 0;
   double generated_ns_per_step = 0.0, hand_ns_per_step = 0.0;

@@ -99,6 +99,10 @@ class hand_fixed_point_gauss {
   // An increment that stops decreasing ends the iteration only below stall_limit * max(1, |q|)
   // (the runtime's Newton increment tolerance).
   double stall_limit = 1e-10;
+  // false: GNI_IRK2's floor eps max(1, |q_0|). true: the tfem runtime's rule instead
+  // (detail::reached_roundoff): the floor 4 eps |Z| and a stall judged after three sweeps,
+  // so that both legs of `tfem bench --only fixed-point` can run equal sweeps.
+  bool runtime_rule = false;
 
   explicit hand_fixed_point_gauss(Problem problem = {}) : problem_(problem) {}
 
@@ -138,16 +142,30 @@ class hand_fixed_point_gauss {
         for (int a = 0; a < n; ++a) Q[a] = q[a] + Z[j][a];
         problem_.acceleration(Q, F[j]);
       }
-      double delta = 0.0;
+      double delta = 0.0, size = 0.0;
       for (int i = 0; i < S; ++i)
         for (int a = 0; a < n; ++a) {
           double s = 0.0;
           for (int j = 0; j < S; ++j) s += T.abar[i][j] * F[j][a];
           const double z = cv[i][a] + h2 * s;
           delta = std::fmax(delta, std::fabs(z - Z[i][a]));
+          size = std::fmax(size, std::fabs(Z[i][a]));
           Z[i][a] = z;
         }
       ++report.sweeps;
+      if (runtime_rule) {
+        if (!(delta == delta)) {
+          report.converged = false;
+          return report;
+        }
+        if (delta <= 4.0 * DBL_EPSILON * size || (report.sweeps > 2 && !(delta < previous))) break;
+        if (report.sweeps >= max_sweeps) {
+          report.converged = false;
+          return report;
+        }
+        previous = delta;
+        continue;
+      }
       report.increment = delta / scale;
       if (!(delta == delta)) {
         report.converged = false;
