@@ -155,7 +155,10 @@ int header_writer::n_unknowns() const {
 }
 
 bool header_writer::split_gradient() const {
-  if (m_.natural() || !plan_.stage_unknowns || eliminated()) return false;
+  if (!plan_.stage_unknowns || eliminated()) return false;
+  // A natural system with a constant diagonal M (the N-body problem) is separable too:
+  // dH/dq = dV/dq, dH/dp = M^-1 p. With a q-dependent M it is not.
+  if (m_.natural()) return !structure_.any_dM && structure_.diagonal_M && !plan_.energy_correction;
   for (int i = 0; i < n_; ++i)
     for (int j = 0; j < n_; ++j)
       if (!m_.hess[i][n_ + j].is_zero()) return false;

@@ -146,6 +146,36 @@ void header_writer::hamiltonian_functions() {
 // derivatives with w_j = M^-1 (dM/dq_j v): H_pp = M^-1, H_pq[i][j] = -(w_j)_i,
 // H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j. M is factorised numerically
 // (Cholesky); no symbolic inverse.
+// The two halves of grad H of a natural system with a constant diagonal M, each reading one
+// half of z: dH/dq = dV/dq and dH/dp = M^-1 p, for the Gauss-Seidel sweeps of the fixed
+// point (split_gradient). gradient_p returns 1 (per lane) where an M_ii is not positive, as
+// gradient does.
+void header_writer::natural_split_gradient() {
+  std::vector<std::string> gq, mq;
+  std::vector<ex> masses;
+  for (int i = 0; i < n_; ++i) {
+    gq.push_back("g[" + std::to_string(i) + "]");
+    masses.push_back(m_.M[i][i]);
+    mq.push_back("const T Md" + std::to_string(i) + "_");
+  }
+  std::string fault = "    int fault_ = 0;\n";
+  std::string velocities;
+  for (int i = 0; i < n_; ++i) {
+    const std::string m = "Md" + std::to_string(i) + "_";
+    fault += batch() ? "    fault_ |= tfem::lanes::failing(" + m + " > 0);\n" : "    fault_ |= !(" + m + " > 0);\n";
+    velocities += "    g[" + std::to_string(i) + "] = z[ndof + " + std::to_string(i) + "] / " + m + ";\n";
+  }
+  const std::string q_text = "  template <class T = double>\n"
+                             "  static int gradient_q([[maybe_unused]] const parameters& P, const T* z, T* g) {\n" +
+                             simple_function(m_.dV, gq, "T") + "    return 0;\n  }\n";
+  const std::string p_text = "  template <class T = double>\n"
+                             "  static int gradient_p([[maybe_unused]] const parameters& P, const T* z, T* g) {\n" +
+                             simple_function(masses, mq, "T") + fault + velocities + "    return fault_;\n  }\n";
+  out_ << "  // Constant diagonal M: dH/dq = dV/dq (g[0..ndof)) reads only q = z[0..ndof), dH/dp = M^-1 p\n"
+       << "  // (g[0..ndof)) only p = z[ndof..n_state), for the Gauss-Seidel sweeps of the fixed point.\n"
+       << (batch() ? lane_kernel(q_text) + lane_kernel(p_text) : q_text + p_text) << "\n";
+}
+
 void header_writer::natural_functions(bool with_hessian) {
   const auto& st = structure_;
   const auto& pat = pattern_;
@@ -166,6 +196,7 @@ void header_writer::natural_functions(bool with_hessian) {
   emit(0);
   if (with_hessian) pattern_decl(pat);
   emit(1);
+  if (split_gradient()) natural_split_gradient();
   if (with_hessian) emit(2);
 }
 

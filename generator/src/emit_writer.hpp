@@ -129,6 +129,7 @@ class header_writer {
   // H(z + d) - H(z) without subtracting two values of H, for (26) and (47) (difference.hpp).
   bool with_difference() const;
   void hamiltonian_difference();
+  void natural_split_gradient();
   void natural_functions(bool with_hessian);
   void natural_function_small(const natural_structure& st, const std::vector<hessian_entry>& pat, int what);
   void natural_function(const natural_structure& st, const std::vector<hessian_entry>& pat, int what);
