@@ -21,6 +21,9 @@ struct scheme {
   static constexpr int n_state = 4;
   static constexpr int k = 2;
   static constexpr int n_unknowns = k * n_state;
+  // hamiltonian_difference exists: the runtime moves the end value onto the tracked energy
+  // in long double (cg_stepper::refine).
+  static constexpr bool extended_refinement = true;
   static constexpr int n_quad = 2;
   // discrete-gradient for k > 1: the runtime corrects the stage gradients by one scalar per
   // element so that H(z_end) = H(z_1) (tfem/forms/energy_correction.hpp).
@@ -156,6 +159,28 @@ struct scheme {
     hs[4] = 1.0;
     hs[5] = 1.0;
     return 0;
+  }
+
+  // H(z + d) - H(z), rewritten by the generator so that no two values of H are subtracted
+  // (sin u_2 - sin u_1 = 2 cos(u_1 + du/2) sin(du/2), u_2^2 - u_1^2 = du (u_1 + u_2), ...): it
+  // carries the rounding of grad H . d only, where H(z + d) - H(z) carries eps |H|. The
+  // runtime moves the corrected Gauss rule's end value onto the tracked energy with it
+  // (cg_stepper::refine).
+  template <class T = double>
+  static T hamiltonian_difference([[maybe_unused]] const parameters& P, const T* z, const T* d) {
+    const T q1 = z[0];
+    const T q2 = z[1];
+    const T p1 = z[2];
+    const T p2 = z[3];
+    const T d_q1_ = d[0];
+    const T d_q2_ = d[1];
+    const T d_p1_ = d[2];
+    const T d_p2_ = d[3];
+    const T t_0 = std::sqrt(q1 * q1 + q2 * q2);
+    const T t_1 = d_q1_ + q1;
+    const T t_2 = d_q2_ + q2;
+    const T t_3 = std::sqrt(t_1 * t_1 + t_2 * t_2);
+    return (P.mu * (d_q1_ * (d_q1_ + 2.0 * q1) + d_q2_ * (d_q2_ + 2.0 * q2))) / ((t_0 + t_3) * t_0 * t_3) + (1.0 / 2) * (d_p1_ * (d_p1_ + 2.0 * p1)) + (1.0 / 2) * (d_p2_ * (d_p2_ + 2.0 * p2));
   }
 
   // Monitored invariants ([invariants] of the model file).

@@ -21,6 +21,9 @@ struct scheme {
   static constexpr int n_state = 2;
   static constexpr int k = 2;
   static constexpr int n_unknowns = k * n_state;
+  // hamiltonian_difference exists: the runtime moves the end value onto the tracked energy
+  // in long double (cg_stepper::refine).
+  static constexpr bool extended_refinement = true;
   static constexpr int n_quad = 2;
   // discrete-gradient for k > 1: the runtime corrects the stage gradients by one scalar per
   // element so that H(z_end) = H(z_1) (tfem/forms/energy_correction.hpp).
@@ -131,6 +134,21 @@ struct scheme {
     hs[0] = P.g * P.l * P.m * std::cos(q);
     hs[1] = 1.0 / (P.m * t_0);
     return 0;
+  }
+
+  // H(z + d) - H(z), rewritten by the generator so that no two values of H are subtracted
+  // (sin u_2 - sin u_1 = 2 cos(u_1 + du/2) sin(du/2), u_2^2 - u_1^2 = du (u_1 + u_2), ...): it
+  // carries the rounding of grad H . d only, where H(z + d) - H(z) carries eps |H|. The
+  // runtime moves the corrected Gauss rule's end value onto the tracked energy with it
+  // (cg_stepper::refine).
+  template <class T = double>
+  static T hamiltonian_difference([[maybe_unused]] const parameters& P, const T* z, const T* d) {
+    const T q = z[0];
+    const T p = z[1];
+    const T d_q_ = d[0];
+    const T d_p_ = d[1];
+    const T t_0 = (1.0 / 2) * d_q_;
+    return (1.0 / 2) * ((d_p_ * (d_p_ + 2.0 * p)) / (P.m * (P.l * P.l))) + 2.0 * (P.g * P.l * P.m * std::sin(q + t_0) * std::sin(t_0));
   }
 
   // Monitored invariants ([invariants] of the model file).

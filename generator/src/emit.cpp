@@ -138,7 +138,7 @@ std::string header_writer::write() {
   initial_state();
   if (m_.natural()) natural_functions(!eliminated() && with_hessian());
   else hamiltonian_functions();
-  if (with_difference()) hamiltonian_difference();
+  if (emits_difference()) hamiltonian_difference();
   if (eliminated()) eliminated_functions();
   invariants();
   if (!m_.events.empty()) events();
@@ -175,7 +175,7 @@ int header_writer::stage_count() const {
 // The runtime's form templates this header delegates to, and the standard headers.
 void header_writer::includes() {
   out_ << "#pragma once\n#include <array>\n#include <cmath>\n";
-  if (m_.natural() && (n_ > 3 || with_difference())) out_ << "\n#include <Eigen/Dense>\n";
+  if (m_.natural() && (n_ > 3 || emits_difference())) out_ << "\n#include <Eigen/Dense>\n";
   out_ << "\n#include <tfem/forms/shape.hpp>\n#include <tfem/forms/vector_field.hpp>\n";
   if (eliminated()) out_ << "#include <tfem/forms/eliminated_form.hpp>\n";
   else if (plan_.integrals == integral_kind::divided_difference)
@@ -245,6 +245,10 @@ void header_writer::sizes() {
        << " * " << (eliminated() ? "ndof" : "n_state") << ";\n";
   if (!rule_based() && !eliminated())
     out_ << "  // residual<long double> exists: the runtime refines the converged step with it (cg_stepper).\n"
+         << "  static constexpr bool extended_refinement = true;\n";
+  else if (plan_.energy_correction && emits_difference())
+    out_ << "  // hamiltonian_difference exists: the runtime moves the end value onto the tracked energy\n"
+         << "  // in long double (cg_stepper::refine).\n"
          << "  static constexpr bool extended_refinement = true;\n";
   if (rule_based()) out_ << "  static constexpr int n_quad = " << s_.rule.nodes.size() << ";\n";
   if (o_.batch > 0)

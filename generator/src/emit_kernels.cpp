@@ -655,11 +655,17 @@ bool header_writer::constant_mass_is_diagonal() const {
   return true;
 }
 
-// Only the rules that divide an energy difference by the step use it: (26) and (47), k = 1.
+// The rules that divide an energy difference by the step: (26) and (47), k = 1.
 bool header_writer::with_difference() const {
   const bool rule = plan_.integrals == integral_kind::divided_difference ||
                     plan_.integrals == integral_kind::discrete_gradient;
   return rule && !eliminated() && m_.has_difference();
+}
+
+// Who gets the kernel: (26) and (47), and discrete-gradient with k > 1 (or N > 1 points),
+// whose end value the runtime moves onto the tracked energy with it (cg_stepper::refine).
+bool header_writer::emits_difference() const {
+  return with_difference() || (plan_.energy_correction && !plan_.equip && m_.has_difference());
 }
 
 void header_writer::hamiltonian_difference() {
@@ -668,7 +674,9 @@ void header_writer::hamiltonian_difference() {
   out_ << "  // H(z + d) - H(z), rewritten by the generator so that no two values of H are subtracted\n"
        << "  // (sin u_2 - sin u_1 = 2 cos(u_1 + du/2) sin(du/2), u_2^2 - u_1^2 = du (u_1 + u_2), ...): it\n"
        << "  // carries the rounding of grad H . d only, where H(z + d) - H(z) carries eps |H|. The\n"
-       << "  // numerator of (47) and the quotient of (26) are formed from it (tfem/forms).\n"
+       << (with_difference() ? "  // numerator of (47) and the quotient of (26) are formed from it (tfem/forms).\n"
+                             : "  // runtime moves the corrected Gauss rule's end value onto the tracked energy with it\n"
+                               "  // (cg_stepper::refine).\n")
        << "  template <class T = double>\n"
        << "  static T hamiltonian_difference([[maybe_unused]] const parameters& P, const T* z, const T* d) {\n";
   if (!m_.natural()) {

@@ -126,8 +126,10 @@ class header_writer {
   // (tfem::lanes::failing), so that one lane's fault leaves the others' gradients computed.
   static std::string lane_kernel(const std::string& text);
   void hamiltonian_functions();
-  // H(z + d) - H(z) without subtracting two values of H, for (26) and (47) (difference.hpp).
+  // H(z + d) - H(z) without subtracting two values of H (difference.hpp): the rules (26) and
+  // (47) are formed from it; emits_difference() also for the corrected Gauss rule (k > 1).
   bool with_difference() const;
+  bool emits_difference() const;
   void hamiltonian_difference();
   void natural_functions(bool with_hessian);
   void natural_function_small(const natural_structure& st, const std::vector<hessian_entry>& pat, int what);

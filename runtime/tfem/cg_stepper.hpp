@@ -26,8 +26,9 @@
 
 namespace tfem {
 
-// Whether a scheme declares `extended_refinement = true`, i.e. has residual<long double>
-// (docs/generated-interface.md); decided at compile time, so other schemes pay nothing.
+// Whether a scheme declares `extended_refinement = true`, i.e. has residual<long double>, or
+// for discrete-gradient with k > 1 hamiltonian_difference (docs/generated-interface.md);
+// decided at compile time, so other schemes pay nothing.
 template <class Scheme, class = void>
 struct has_extended_refinement : std::false_type {};
 template <class Scheme>
@@ -190,7 +191,7 @@ class cg_stepper {
     [[maybe_unused]] state_type z_end, compensation_end;
     if constexpr (has_extended_refinement<Scheme>::value) {
       if (extended_) {
-        if (const auto status = refine(z, x, h, have_lu ? &lu : nullptr,
+        if (const auto status = refine(z, x, d.template tail<n_state>(), h, have_lu ? &lu : nullptr,
                                            report.used == iteration_kind::newton, z_end, compensation_end);
             status != newton_status::converged) {
           report.status = status;
@@ -527,13 +528,24 @@ class cg_stepper {
   // (26) / (47) then hold to the rounding of double, as before, and the energy to that of
   // long double. One long double evaluation instead of a long double residual per sweep
   // (pendulum: 2 long double sines per step instead of 3 per sweep, 2-3 sweeps).
-  newton_status refine(const state_type& z, const unknowns_type& x, double h, const fixed_size_lu<n_unknowns>* lu,
-                       bool newton_tangent, state_type& z_end, state_type& compensation_end) const {
-    static_assert(n_unknowns == n_state, "the refinement is for the full form with k = 1 ((26), (47))");
+  //
+  // discrete-gradient with k > 1 (the corrected Gauss rule, energy_correction): the same step
+  // on the end increment d_end (the last nodal increment). mu makes H(z_end) = H_0 only in
+  // double values of H at the double-rounded z_end, i.e. up to eps |z| |grad H| (with the
+  // double pendulum's angles grown to O(100) by its rotations, ~1e-13 on H ~ 0), and the
+  // tracked energy then wanders within that; the step moves z_end by ~that / |grad H|, far
+  // below the scheme's error, so the order stays 2k. The other nodes (the predictor's
+  // history) are left as solved.
+  template <class End>
+  newton_status refine(const state_type& z, const unknowns_type& x, const End& d_end, double h,
+                       const fixed_size_lu<n_unknowns>* lu, bool newton_tangent, state_type& z_end,
+                       state_type& compensation_end) const {
     using lstate = Eigen::Matrix<long double, n_state, 1>;
     const lstate z1 = z.template cast<long double>() - compensation_.template cast<long double>();
     if constexpr (forms::has_hamiltonian_difference<Scheme>::value) {
-      lstate d = x.template cast<long double>();
+      lstate d;
+      if constexpr (has_energy_correction<Scheme>()) d = d_end.template cast<long double>();
+      else d = x.template cast<long double>();
       const long double f = Scheme::template hamiltonian_difference<long double>(parameters_, z1.data(), d.data());
       state_type z2 = (z1 + d).template cast<double>(), g;
       if (!std::isfinite(f)) return newton_status::non_finite;
@@ -545,33 +557,35 @@ class cg_stepper {
       if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
       else compensation_end.setZero();
       return newton_status::converged;
-    }
-    lstate d = x.template cast<long double>(), R;
-    // Newton's tangent is one update old (a second sweep changed nothing measurable); a frozen
-    // tangent or none contracts more slowly, so sweep until the correction reaches the floor.
-    const bool fresh_tangent = lu && newton_tangent;
-    const int sweeps = fresh_tangent ? refinement_sweeps : max_fixed_point_refinement_sweeps;
-    for (int sweep = 0; sweep < sweeps; ++sweep) {
-      if (Scheme::template residual<long double>(parameters_, z1.data(), d.data(), h, R.data()) != 0)
-        return newton_status::singular_mass_matrix;
-      if (!R.allFinite()) return newton_status::non_finite;
-      lstate correction;
-      if (lu) {
-        const unknowns_type dx = lu->solve(R.template cast<double>());
-        if (!dx.allFinite()) return newton_status::non_finite;
-        correction = dx.template cast<long double>();
-      } else {
-        correction = R;
+    } else {
+      static_assert(n_unknowns == n_state, "the residual refinement is for the full form with k = 1 ((26), (47))");
+      lstate d = x.template cast<long double>(), R;
+      // Newton's tangent is one update old (a second sweep changed nothing measurable); a frozen
+      // tangent or none contracts more slowly, so sweep until the correction reaches the floor.
+      const bool fresh_tangent = lu && newton_tangent;
+      const int sweeps = fresh_tangent ? refinement_sweeps : max_fixed_point_refinement_sweeps;
+      for (int sweep = 0; sweep < sweeps; ++sweep) {
+        if (Scheme::template residual<long double>(parameters_, z1.data(), d.data(), h, R.data()) != 0)
+          return newton_status::singular_mass_matrix;
+        if (!R.allFinite()) return newton_status::non_finite;
+        lstate correction;
+        if (lu) {
+          const unknowns_type dx = lu->solve(R.template cast<double>());
+          if (!dx.allFinite()) return newton_status::non_finite;
+          correction = dx.template cast<long double>();
+        } else {
+          correction = R;
+        }
+        d -= correction;
+        const long double floor = 4 * LDBL_EPSILON * (d.cwiseAbs().maxCoeff() + z1.cwiseAbs().maxCoeff());
+        if (correction.cwiseAbs().maxCoeff() <= floor) break;
       }
-      d -= correction;
-      const long double floor = 4 * LDBL_EPSILON * (d.cwiseAbs().maxCoeff() + z1.cwiseAbs().maxCoeff());
-      if (correction.cwiseAbs().maxCoeff() <= floor) break;
+      const lstate end = z1 + d;
+      z_end = end.template cast<double>();
+      if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
+      else compensation_end.setZero();
+      return newton_status::converged;
     }
-    const lstate end = z1 + d;
-    z_end = end.template cast<double>();
-    if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
-    else compensation_end.setZero();
-    return newton_status::converged;
   }
   static constexpr int refinement_sweeps = 1;
   static constexpr int max_fixed_point_refinement_sweeps = 6;

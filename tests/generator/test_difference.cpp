@@ -122,6 +122,16 @@ TEST(Difference, OnlyRules26And47GetTheKernelAndAMissingRuleKeepsTheGuard) {
     const auto g = tfem::gen::generate(m, 1, tfem::gen::parse_quadrature(q), "pendulum.toml");
     EXPECT_EQ(g.header.find("hamiltonian_difference"), std::string::npos) << q;
   }
+  // discrete-gradient with k > 1 gets the kernel too (the runtime's end-value refinement),
+  // equip and plain Gauss do not.
+  const auto dg2 = tfem::gen::generate(m, 2, tfem::gen::parse_quadrature("discrete-gradient"), "pendulum.toml");
+  EXPECT_NE(dg2.header.find("hamiltonian_difference"), std::string::npos);
+  EXPECT_NE(dg2.header.find("extended_refinement = true"), std::string::npos);
+  for (const char* q : {"equip", "gauss:2"}) {
+    const auto g = tfem::gen::generate(m, 2, tfem::gen::parse_quadrature(q), "pendulum.toml");
+    EXPECT_EQ(g.header.find("hamiltonian_difference"), std::string::npos) << q;
+    EXPECT_EQ(g.header.find("extended_refinement"), std::string::npos) << q;
+  }
   const auto log_model = tfem::gen::read_model_string(with_log, "logarithmic.toml");
   const auto d = tfem::gen::derive(log_model);
   EXPECT_FALSE(d.has_difference());

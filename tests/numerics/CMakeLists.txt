@@ -14,7 +14,7 @@ tfem_add_stepper(quadruple_pendulum_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/model
 tfem_add_stepper(quadruple_pendulum_k3_gauss_3 MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 3 QUADRATURE gauss:3)
 # discrete-gradient for k > 1 (test_energy_exact.cpp).
 set(dg_steppers "")
-foreach(case pendulum:2 pendulum:3 pendulum:4 kepler:2 double_pendulum:2 solar_system:2)
+foreach(case pendulum:2 pendulum:3 pendulum:4 kepler:2 double_pendulum:2 double_pendulum:3 solar_system:2)
   string(REPLACE ":" ";" parts "${case}")
   list(GET parts 0 model)
   list(GET parts 1 k)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dg_double_pendulum_k2.hpp"
+#include "dg_double_pendulum_k3.hpp"
 #include "dg_kepler_k2.hpp"
 #include "dg_pendulum_k2.hpp"
 #include "dg_pendulum_k3.hpp"
@@ -106,13 +107,40 @@ TEST(EnergyExact, KeplerE06Over1e5Steps) {
                                                                           std::vector<double>(100000, 0.02));
 }
 
-// Not yet at the 1e-13 of the other models: 1.3e-13 .. 2.5e-13 at fixed h = 0.002 .. 0.01 and
-// 4.7e-13 over these random steps (docs/energy-exact.md, a known gap: where the rest of the
-// defect comes from, the sweeps' stopping or the evaluation of H through M(q)^-1, is not
-// found yet). Asserted: 1e-12, so that a regression shows.
+// The double pendulum spins (|q| grows to ~200 over these runs, H0 = -1.8e-15), so rounding
+// the state to doubles alone moves H by up to eps |q| |dH/dq| per component, ~1e-13: the
+// double states' |H_n - H_0| is bounded by the representation floor of energy_run.hpp (as
+// for the rule (47), test_conservation.cpp), and the 1e-13 is asserted on the tracked states
+// z_n - compensation, whose end values cg_stepper::refine moves onto the tracked energy with
+// the generated hamiltonian_difference in long double. Measured (k = 2 / k = 3): tracked
+// 1.4e-15 / 1.7e-15 over the random steps, 1.4e-14 / 1.9e-14 over 1e5 steps of h = 0.01;
+// without the refinement 2.7e-13 / 3.5e-13 and 6.6e-13 / 6.3e-13 (mu holds H = H_0 only in
+// double values of H at the double-rounded end value).
+template <class S>
+void expect_tracked_energy_kept(const char* what, const std::vector<double>& steps) {
+  static_assert(tfem::cg_stepper<S>::supports_extended_refinement, "hamiltonian_difference is emitted for k > 1");
+  const auto r = tfem_test::run_energy<S>(steps);
+  ASSERT_TRUE(r.ok) << what;
+  std::printf("%s k = %d, %s: %zu steps, max |H_n - H_0| = %.3g, tracked %.3g, rounding floor %.3g (H0 = %.6g)\n",
+              S::quadrature_name, S::k, what, r.steps, r.max_dH, r.max_dH_tracked, r.max_floor, r.H0);
+  EXPECT_LE(r.max_dH_tracked, bound(r.H0)) << what;
+  EXPECT_LE(r.max_dH, bound(r.H0) + r.max_floor) << what;
+}
+
 TEST(EnergyExact, DoublePendulumOverRandomSteps) {
-  expect_energy_kept<tfem_generated::double_pendulum_k2_discrete_gradient::scheme>(
-      "double pendulum, random h in [0.002, 0.02]", tfem_test::random_steps(20000, 0.002, 0.02, 11), 1e-12);
+  const auto steps = tfem_test::random_steps(20000, 0.002, 0.02, 11);
+  expect_tracked_energy_kept<tfem_generated::double_pendulum_k2_discrete_gradient::scheme>(
+      "double pendulum, random h in [0.002, 0.02]", steps);
+  expect_tracked_energy_kept<tfem_generated::double_pendulum_k3_discrete_gradient::scheme>(
+      "double pendulum, random h in [0.002, 0.02]", steps);
+}
+
+TEST(EnergyExact, DoublePendulumOver1e5Steps) {
+  const std::vector<double> steps(100000, 0.01);
+  expect_tracked_energy_kept<tfem_generated::double_pendulum_k2_discrete_gradient::scheme>(
+      "double pendulum, h = 0.01", steps);
+  expect_tracked_energy_kept<tfem_generated::double_pendulum_k3_discrete_gradient::scheme>(
+      "double pendulum, h = 0.01", steps);
 }
 
 TEST(EnergyExact, OuterSolarSystemOver1e5Steps) {
