@@ -21,6 +21,12 @@ foreach(case pendulum:2 pendulum:3 pendulum:4 kepler:2 double_pendulum:2 double_
   tfem_add_stepper(dg_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE discrete-gradient)
   list(APPEND dg_steppers dg_${model}_k${k})
 endforeach()
+# gauss:k beside discrete-gradient:k on the double pendulum (the cost per step, test_energy_exact.cpp).
+foreach(k 2 3)
+  tfem_add_stepper(double_pendulum_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/double_pendulum.toml K ${k}
+                   QUADRATURE gauss:${k})
+  list(APPEND dg_steppers double_pendulum_k${k}_gauss_${k})
+endforeach()
 # The slopes for k = 5, 6 and discrete-gradient:N with N = k + 1 on the pendulum: fixed-point
 # headers only (the only iteration the correction has), which have no Hessian or tangent to
 # compile.

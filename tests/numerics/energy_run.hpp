@@ -5,6 +5,7 @@
 // can move H by.
 #pragma once
 #include <Eigen/Dense>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -64,6 +65,20 @@ energy_run run_energy(const std::vector<double>& steps, bool extended_refinement
     r.max_dH_tracked = std::fmax(r.max_dH_tracked, static_cast<double>(std::fabs(S::hamiltonian(P, zl) - H0l)));
   }
   return r;
+}
+
+// Wall seconds per step of n steps of h from the model's initial state, with the extended
+// refinement on or off; -1 if a step fails. The cost tests' timing.
+template <class S>
+double seconds_per_step(double h, int n, bool extended_refinement) {
+  tfem::cg_stepper<S> st;
+  st.set_extended_refinement(extended_refinement);
+  typename tfem::cg_stepper<S>::state_type z;
+  S::initial_state(st.parameters(), z.data());
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i)
+    if (st.do_step(z, h * i, h).status != tfem::newton_status::converged) return -1.0;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
 }
 
 // The energy bound of the conservation tests: |H_n - H_0| <= 1e-13 max(1, |H_0|).

@@ -5,6 +5,7 @@
 // end-point order stays 2k (pendulum against its exact solution), k = 1..6.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <tfem/cg_stepper.hpp>
@@ -13,6 +14,9 @@
 
 #include "dg_double_pendulum_k2.hpp"
 #include "dg_double_pendulum_k3.hpp"
+#include "double_pendulum_k2_gauss_2.hpp"
+#include "double_pendulum_k3_gauss_3.hpp"
+#include "kepler_k2_gauss_2.hpp"
 #include "dg_kepler_k2.hpp"
 #include "dg_pendulum_k2.hpp"
 #include "dg_pendulum_k3.hpp"
@@ -141,6 +145,35 @@ TEST(EnergyExact, DoublePendulumOver1e5Steps) {
       "double pendulum, h = 0.01", steps);
   expect_tracked_energy_kept<tfem_generated::double_pendulum_k3_discrete_gradient::scheme>(
       "double pendulum, h = 0.01", steps);
+}
+
+// The cost of discrete-gradient:k against gauss:k per step, with the end-value refinement
+// (the default) and without it (set_extended_refinement(false)): 20 000 steps of the
+// scene's h (double pendulum 0.01), best of 5, the three runs interleaved.
+template <class Gauss, class Corrected>
+void cost_against_gauss(const char* name, double h) {
+  double gauss = 1e30, plain = 1e30, refined = 1e30;
+  for (int r = 0; r < 5; ++r) {
+    gauss = std::min(gauss, tfem_test::seconds_per_step<Gauss>(h, 20000, true));
+    plain = std::min(plain, tfem_test::seconds_per_step<Corrected>(h, 20000, false));
+    refined = std::min(refined, tfem_test::seconds_per_step<Corrected>(h, 20000, true));
+  }
+  ASSERT_GT(gauss, 0.0);
+  ASSERT_GT(plain, 0.0);
+  ASSERT_GT(refined, 0.0);
+  std::printf("  %s, h = %g, ns per step: gauss:%d %.0f, discrete-gradient:%d without refinement %.0f (x%.2f), "
+              "refined %.0f (x%.2f)\n", name, h, Gauss::k, gauss * 1e9, Corrected::k, plain * 1e9, plain / gauss,
+              refined * 1e9, refined / gauss);
+}
+
+TEST(EnergyExact, DISABLED_CostPerStepAgainstGauss) {
+  cost_against_gauss<tfem_generated::pendulum_k2_gauss_2::scheme, pendulum2>("pendulum", 0.1);
+  cost_against_gauss<tfem_generated::kepler_k2_gauss_2::scheme, tfem_generated::kepler_k2_discrete_gradient::scheme>(
+      "Kepler", 0.01);
+  cost_against_gauss<tfem_generated::double_pendulum_k2_gauss_2::scheme,
+                     tfem_generated::double_pendulum_k2_discrete_gradient::scheme>("double pendulum", 0.01);
+  cost_against_gauss<tfem_generated::double_pendulum_k3_gauss_3::scheme,
+                     tfem_generated::double_pendulum_k3_discrete_gradient::scheme>("double pendulum", 0.01);
 }
 
 TEST(EnergyExact, OuterSolarSystemOver1e5Steps) {

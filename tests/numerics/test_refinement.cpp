@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cfloat>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <tfem/cg_stepper.hpp>
@@ -16,6 +15,7 @@
 #include "double_pendulum_k1_gauss_3.hpp"
 #include "kepler_k1_discrete_gradient.hpp"
 #include "pendulum_k1_discrete_gradient.hpp"
+#include "energy_run.hpp"
 #include "pendulum_k1_exact.hpp"
 
 namespace {
@@ -135,16 +135,9 @@ TEST(EnergyDifference, KernelCarriesOnlyTheRoundingOfTheGradient) {
 // kernel only (refinement off) and with both (the default), best of 5 each.
 template <class Scheme>
 void cost_per_step(const char* name, double h) {
+  // Seconds for 1e5 steps.
   auto seconds = [h](auto stepper_tag, bool refine) {
-    using St = typename decltype(stepper_tag)::type;
-    tfem::cg_stepper<St> st;
-    st.set_extended_refinement(refine);
-    typename tfem::cg_stepper<St>::state_type z;
-    St::initial_state(st.parameters(), z.data());
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int n = 0; n < 100000; ++n)
-      if (st.do_step(z, h * n, h).status != tfem::newton_status::converged) return -1.0;
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return 1e5 * tfem_test::seconds_per_step<typename decltype(stepper_tag)::type>(h, 100000, refine);
   };
   double none = 1e30, kernel = 1e30, both = 1e30;
   for (int r = 0; r < 5; ++r) {
