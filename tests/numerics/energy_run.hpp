@@ -5,10 +5,10 @@
 // can move H by.
 #pragma once
 #include <Eigen/Dense>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <ctime>
 #include <random>
 #include <tfem/cg_stepper.hpp>
 #include <vector>
@@ -67,18 +67,19 @@ energy_run run_energy(const std::vector<double>& steps, bool extended_refinement
   return r;
 }
 
-// Wall seconds per step of n steps of h from the model's initial state, with the extended
-// refinement on or off; -1 if a step fails. The cost tests' timing.
+// CPU seconds per step of n steps of h from the model's initial state, with the extended
+// refinement on or off; -1 if a step fails. The cost tests' timing (CPU time: on the shared
+// machine the wall time of the same run moved by 2-3x).
 template <class S>
 double seconds_per_step(double h, int n, bool extended_refinement) {
   tfem::cg_stepper<S> st;
   st.set_extended_refinement(extended_refinement);
   typename tfem::cg_stepper<S>::state_type z;
   S::initial_state(st.parameters(), z.data());
-  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t t0 = std::clock();
   for (int i = 0; i < n; ++i)
     if (st.do_step(z, h * i, h).status != tfem::newton_status::converged) return -1.0;
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+  return double(std::clock() - t0) / CLOCKS_PER_SEC / n;
 }
 
 // The energy bound of the conservation tests: |H_n - H_0| <= 1e-13 max(1, |H_0|).
