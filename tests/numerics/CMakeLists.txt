@@ -14,12 +14,18 @@ tfem_add_stepper(quadruple_pendulum_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/model
 tfem_add_stepper(quadruple_pendulum_k3_gauss_3 MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 3 QUADRATURE gauss:3)
 # discrete-gradient for k > 1 (test_energy_exact.cpp).
 set(dg_steppers "")
-foreach(case pendulum:2 pendulum:3 pendulum:4 kepler:2 double_pendulum:2 solar_system:2)
+foreach(case pendulum:2 pendulum:3 pendulum:4 kepler:2 double_pendulum:2 double_pendulum:3 solar_system:2)
   string(REPLACE ":" ";" parts "${case}")
   list(GET parts 0 model)
   list(GET parts 1 k)
   tfem_add_stepper(dg_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE discrete-gradient)
   list(APPEND dg_steppers dg_${model}_k${k})
+endforeach()
+# gauss:k beside discrete-gradient:k on the double pendulum (the cost per step, test_energy_exact.cpp).
+foreach(k 2 3)
+  tfem_add_stepper(double_pendulum_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/double_pendulum.toml K ${k}
+                   QUADRATURE gauss:${k})
+  list(APPEND dg_steppers double_pendulum_k${k}_gauss_${k})
 endforeach()
 # The slopes for k = 5, 6 and discrete-gradient:N with N = k + 1 on the pendulum: fixed-point
 # headers only (the only iteration the correction has), which have no Hessian or tangent to
