@@ -138,10 +138,11 @@ TEST(BatchStepper, OneLaneIsTheScalarStepperBitForBit) {
 // lane converges on the same sweep as cg_stepper, although the lanes converge on different
 // sweeps (the masked update is used). With contraction: 1e-15 relative over the run (the
 // per-step differences, ~1e-16, add up over 200 steps of this non-chaotic stretch; measured
-// 1.3e-16).
+// 1.3e-16). The lanes' initial states are 3% apart: with the Gauss-Seidel sweep a spread of
+// 1e-3 or 1e-2 left every lane converging on the same sweep.
 TEST(BatchStepper, SolarSystemLanesAreTheScalarStepperBitForBit) {
-  const comparison c4 = compare<solar_system, 4>(10.0, 200, 1e-3);
-  const comparison c8 = compare<solar_system, 8>(10.0, 200, 1e-3);
+  const comparison c4 = compare<solar_system, 4>(10.0, 200, 0.03);
+  const comparison c8 = compare<solar_system, 8>(10.0, 200, 0.03);
   std::printf("solar system, 200 steps: max relative difference W = 4 %.3g, W = 8 %.3g\n", c4.max_relative,
               c8.max_relative);
 #if TFEM_TEST_BITWISE
