@@ -6,6 +6,8 @@ tfem_add_stepper(pendulum_k1_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/pendulum
 tfem_add_stepper(fpu_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/fpu.toml K 2 QUADRATURE gauss:2 FORM full)
 # The outer solar system, for the iterations' agreement on an N-body problem.
 tfem_add_stepper(solar_system_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K 2 QUADRATURE gauss:2)
+# Its full form: a natural system with constant M, swept Gauss-Seidel style.
+tfem_add_stepper(solar_system_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K 2 QUADRATURE gauss:2 FORM full)
 # The quadruple pendulum: a natural model with n = 4 > 3 and M(q), i.e. the Eigen (LLT) kernels
 # of the natural form, for every form they feed (test_quadruple_pendulum.cpp).
 tfem_add_stepper(quadruple_pendulum_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/quadruple_pendulum.toml K 1 QUADRATURE discrete-gradient)
@@ -75,6 +77,7 @@ if(TFEM_ITERATION_TEST_FEW_SCHEMES)
   set_property(SOURCE test_iterations.cpp APPEND PROPERTY COMPILE_DEFINITIONS TFEM_ITERATION_TEST_FEW_SCHEMES)
 endif()
 target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 fpu_k2_gauss_2_full solar_system_k2_gauss_2
+                      solar_system_k2_gauss_2_full
                       quadruple_pendulum_k1_discrete_gradient quadruple_pendulum_k1_gauss_1
                       quadruple_pendulum_k2_gauss_2 quadruple_pendulum_k3_gauss_3 pleiades_k4_gauss_4
                       pleiades_k1_discrete_gradient ${dg_steppers} GTest::gtest_main)

@@ -36,6 +36,7 @@
 #include "pendulum_k3_gauss_3.hpp"
 #ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
 #include "solar_system_k2_gauss_2.hpp"
+#include "solar_system_k2_gauss_2_full.hpp"
 #endif
 
 namespace {
@@ -129,29 +130,40 @@ struct jacobi_only : S {
   static void gauss_seidel_map() = delete;
 };
 
-// H = T(p) + V(q): the Gauss-Seidel sweep reaches the same root (Newton's, to round-off)
-// in far fewer sweeps than the Jacobi-style map: measured on the pendulum, cG(2) gauss:2,
-// 2000 steps, 3.65 against 6.28 sweeps per step at h = 0.01 and 6.34 against 11.86 at h = 0.1
-// (printed below). The bound 0.75 leaves room for a different machine's
-// rounding; a sweep that were Jacobi again would give 1.
-TEST(Iterations, GaussSeidelSweepNeedsFewerSweepsForTheSameRoot) {
-  using S = tfem_generated::pendulum_k2_gauss_2::scheme;
+// The Gauss-Seidel sweep against the Jacobi-style map of the same header: the same root
+// (Newton's, to round-off) in fewer sweeps. Returns the ratio of the sweeps.
+template <class S>
+double gauss_seidel_against_jacobi(double h, std::size_t n) {
   static_assert(tfem::has_gauss_seidel_map<S>::value && !tfem::has_gauss_seidel_map<jacobi_only<S>>::value);
-  for (const double h : {0.01, 0.1}) {
-    const auto newton = run<S>(iteration_kind::newton, h, 2000);
-    const auto gs = run<S>(iteration_kind::fixed_point, h, 2000);
-    const auto jacobi = run<jacobi_only<S>>(iteration_kind::fixed_point, h, 2000);
-    ASSERT_TRUE(newton.result.ok() && gs.result.ok() && jacobi.result.ok());
-    const double scale = newton.z.lpNorm<Eigen::Infinity>();
-    EXPECT_LE((gs.z - newton.z).lpNorm<Eigen::Infinity>() / scale, 1e-12) << "h = " << h;
-    EXPECT_LE((jacobi.z - newton.z).lpNorm<Eigen::Infinity>() / scale, 1e-12) << "h = " << h;
-    const double ratio = double(gs.result.fixed_point_sweeps) / double(jacobi.result.fixed_point_sweeps);
-    EXPECT_LE(ratio, 0.75) << "h = " << h;
-    std::printf("h = %g: sweeps per step Gauss-Seidel %.2f, Jacobi %.2f (ratio %.2f); to Newton %.1e and %.1e\n", h,
-                gs.result.fixed_point_sweeps / 2000.0, jacobi.result.fixed_point_sweeps / 2000.0, ratio,
-                (gs.z - newton.z).lpNorm<Eigen::Infinity>() / scale,
-                (jacobi.z - newton.z).lpNorm<Eigen::Infinity>() / scale);
-  }
+  const auto newton = run<S>(iteration_kind::newton, h, n);
+  const auto gs = run<S>(iteration_kind::fixed_point, h, n);
+  const auto jacobi = run<jacobi_only<S>>(iteration_kind::fixed_point, h, n);
+  EXPECT_TRUE(newton.result.ok() && gs.result.ok() && jacobi.result.ok());
+  const double scale = newton.z.template lpNorm<Eigen::Infinity>();
+  const double to_newton_gs = (gs.z - newton.z).template lpNorm<Eigen::Infinity>() / scale;
+  const double to_newton_jacobi = (jacobi.z - newton.z).template lpNorm<Eigen::Infinity>() / scale;
+  EXPECT_LE(to_newton_gs, 1e-12) << S::model_name << ", h = " << h;
+  EXPECT_LE(to_newton_jacobi, 1e-12) << S::model_name << ", h = " << h;
+  const double ratio = double(gs.result.fixed_point_sweeps) / double(jacobi.result.fixed_point_sweeps);
+  std::printf("%s, h = %g: sweeps per step Gauss-Seidel %.2f, Jacobi %.2f (ratio %.2f); to Newton %.1e and %.1e\n",
+              S::model_name, h, gs.result.fixed_point_sweeps / double(n), jacobi.result.fixed_point_sweeps / double(n),
+              ratio, to_newton_gs, to_newton_jacobi);
+  return ratio;
+}
+
+// H = T(p) + V(q): measured on the pendulum, cG(2) gauss:2, 2000 steps, 3.65 against 6.28
+// sweeps per step at h = 0.01 and 6.34 against 11.86 at h = 0.1 (printed). The bound 0.75
+// leaves room for a different machine's rounding; a sweep that were Jacobi again would give 1.
+TEST(Iterations, GaussSeidelSweepNeedsFewerSweepsForTheSameRoot) {
+  for (const double h : {0.01, 0.1})
+    EXPECT_LE(gauss_seidel_against_jacobi<tfem_generated::pendulum_k2_gauss_2::scheme>(h, 2000), 0.75) << "h = " << h;
+}
+
+// A natural system with a constant diagonal M is separable too (the header's gradient_q is
+// dV/dq, gradient_p is M^-1 p): the outer solar system in the full form, cG(2) gauss:2,
+// h = 10 days, 2000 steps, measured 4.00 against 6.00 sweeps per step.
+TEST(Iterations, GaussSeidelSweepOfANaturalSystemWithConstantMass) {
+  EXPECT_LE(gauss_seidel_against_jacobi<tfem_generated::solar_system_k2_gauss_2_full::scheme>(10.0, 2000), 0.75);
 }
 
 template <class S>
