@@ -24,10 +24,17 @@ struct step_tolerances {
   double atol = 1e-8;
 };
 
-// The controller (Hairer, Norsett & Wanner I, II.4): h_new = h min(fac_max, max(fac_min,
-// safety err^(-1/q))), q the estimate's order; no growth right after a rejection; a failed
-// iteration retries with h fac_failed. h stays in [h_min, h_max]; a step that would need
-// less than h_min ends the integration with step_size_too_small.
+// The controller: h_new = h fac, fac = safety err_n^(-b1/q) err_{n-1}^(-b2/q)
+// (h_n / h_{n-1})^(-a2) clamped to [fac_min, fac_max], q the estimate's order, err_{n-1}
+// and h_{n-1} those of the previous accepted step. The default b1 = 0.7, b2 = -0.4 is the
+// PI controller of Gustafsson (Hairer & Wanner II, IV.2; 0.7/q and 0.4/q): on Pleiades it
+// rejects about half as many steps as the elementary controller b1 = 1, b2 = a2 = 0 of
+// Hairer, Norsett & Wanner I, II.4, for 5-20% fewer evaluations at equal final error
+// (docs/adaptive.md). b1 = b2 = a2 = 1/4 is Soderlind's H211b filter (ACM TOMS 29 (2003)).
+// The first step, and the first after a rejection, use the elementary rule; no growth
+// right after a rejection; a failed iteration retries with h fac_failed. h stays in
+// [h_min, h_max]; a step that would need less than h_min ends the integration with
+// step_size_too_small.
 struct step_size_control {
   double h_min = 0.0;  // 0: 1e-12 of the interval
   double h_max = std::numeric_limits<double>::infinity();
@@ -35,6 +42,7 @@ struct step_size_control {
   double fac_min = 0.2;
   double fac_max = 5.0;
   double fac_failed = 0.25;
+  double b1 = 0.7, b2 = -0.4, a2 = 0.0;
 };
 
 namespace detail {
@@ -74,6 +82,8 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
   double h = std::clamp(h0, h_min, control.h_max);
   double t = t0;
   bool after_rejection = false;
+  // The previous accepted step's scaled error and size (NaN: none, or a rejection since).
+  double err_prev = NAN, h_prev = NAN;
   while (t < t1) {
     // Land on t1: a step that would end within 1e-12 of the interval short of it, or beyond it, ends on it.
     const bool last = t + h >= t1 - 1e-12 * (t1 - t0);
@@ -95,12 +105,21 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
     if (!solved) {
       factor = control.fac_failed;  // the iteration could not solve the element: a step too large for it
     } else {
-      factor = err > 0.0 ? control.safety * std::pow(err, -1.0 / order) : control.fac_max;
+      // A zero estimate (a step the predictor already got to round-off) counts as 1e-10,
+      // so the filter's history stays finite.
+      const double e = std::fmax(err, 1e-10);
+      if (std::isnan(err_prev) || after_rejection) {
+        factor = control.safety * std::pow(e, -1.0 / order);
+      } else {
+        factor = control.safety * std::pow(e, -control.b1 / order) * std::pow(err_prev, -control.b2 / order) *
+                 std::pow(step / h_prev, -control.a2);
+      }
       factor = std::clamp(factor, control.fac_min, after_rejection ? 1.0 : control.fac_max);
     }
     if (!solved || !result.last.committed) {
       ++result.rejected;
       after_rejection = true;
+      err_prev = NAN;
       if (step <= h_min) {
         result.status = solved ? newton_status::step_size_too_small : result.last.status;
         result.t_fail = t;
@@ -120,7 +139,11 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
     t = last ? t1 : t + step;
     if (!detail::keep_going(observer, static_cast<const state_type&>(z), t, result)) return result;
     // The shortened last step says nothing about the step size the solution wants.
-    if (!last) h = std::clamp(step * factor, h_min, control.h_max);
+    if (!last) {
+      h = std::clamp(step * factor, h_min, control.h_max);
+      err_prev = std::fmax(err, 1e-10);
+      h_prev = step;
+    }
   }
   return result;
 }
