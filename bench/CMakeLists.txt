@@ -67,8 +67,9 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
   list(APPEND wp_steppers wp_kepler_k1_discrete_gradient)
   # Pleiades also in the full form: in the eliminated form the error and the estimate stop
   # falling at tight tolerances, likely because its momentum update divides the q increments
-  # by h (bench/tfem_adaptive.cpp).
-  foreach(k 2 4)
+  # by h (bench/tfem_adaptive.cpp); above that floor the eliminated form is the cheaper one
+  # (half the unknowns, fewer sweeps per step).
+  foreach(k 2 4 6)
     tfem_add_stepper(wp_pleiades_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K ${k} QUADRATURE gauss:${k})
     list(APPEND wp_steppers wp_pleiades_k${k}_gauss_${k})
   endforeach()

@@ -18,6 +18,7 @@
 #include "wp_pleiades_k2_gauss_2_full.hpp"
 #include "wp_pleiades_k4_gauss_4.hpp"
 #include "wp_pleiades_k4_gauss_4_full.hpp"
+#include "wp_pleiades_k6_gauss_6.hpp"
 #include "wp_pleiades_k6_gauss_6_full.hpp"
 
 namespace bench {
@@ -61,25 +62,34 @@ void add_tfem_adaptive_pleiades_tasks(const test_case& c, const sweep_options& o
   using k1dg = g::pleiades_k1_discrete_gradient::scheme;
   using k2 = g::pleiades_k2_gauss_2::scheme;
   using k4 = g::pleiades_k4_gauss_4::scheme;
+  using k6 = g::pleiades_k6_gauss_6::scheme;
   using k2_full = g::pleiades_k2_gauss_2_full::scheme;
   using k4_full = g::pleiades_k4_gauss_4_full::scheme;
   using k6_full = g::pleiades_k6_gauss_6_full::scheme;
   // The model file and problems.hpp must start from the same doubles.
   require_same_initial_state<k2>(p);
-  // The eliminated form (the default for M constant) forms p_J - p_1 from the q increments
-  // divided by h, whose rounding, ~eps |q| / h, grows at the small steps of the encounters:
-  // the likely reason why its error grows again below tol 1e-8 and cG(4) ends at h_min for
-  // tol 1e-12 (`tfem stress --only adaptive`). The full form has no such division.
+  // The eliminated form (the default for M constant) iterates on the q stages only, and its
+  // fixed point contracts like h^2 (the full form's like h): at the large steps between the
+  // encounters cG(6) needs 4.7 sweeps per attempt where the full form needs 8.2 (tol 1e-4).
+  // It forms p_J - p_1 from the q increments divided by h, whose rounding, ~eps |q| / h,
+  // grows at the small steps of the encounters: the likely reason why its error stops
+  // falling at ~5e-11 and cG(4) ends at h_min for tol 1e-12 (`tfem stress --only
+  // adaptive`). The full form has no such division and reaches 1e-13.
+  // Tolerances from 0.1 for k >= 4: the estimate is of order k + 1, the error of order 2k, so
+  // tol 1e-2 already gives about 1e-8 (docs/adaptive.md); the tightest ones stop where the
+  // error is at its floor (eliminated form: ~5e-11).
   add_tfem_adaptive_tasks<k2>(p, {}, c.T, sweep(4, 11, opt), out);
-  add_tfem_adaptive_tasks<k4>(p, {}, c.T, sweep(4, 11, opt), out);
+  add_tfem_adaptive_tasks<k4>(p, {}, c.T, sweep(1, 9, opt), out);
+  add_tfem_adaptive_tasks<k6>(p, {}, c.T, sweep(1, 7, opt), out);
   add_tfem_adaptive_tasks<k2_full>(p, {}, c.T, sweep(4, 12, opt), out, "full form");
-  add_tfem_adaptive_tasks<k4_full>(p, {}, c.T, sweep(4, 14, opt), out, "full form");
-  add_tfem_adaptive_tasks<k6_full>(p, {}, c.T, sweep(4, 14, opt), out, "full form");
+  add_tfem_adaptive_tasks<k4_full>(p, {}, c.T, sweep(1, 14, opt), out, "full form");
+  add_tfem_adaptive_tasks<k6_full>(p, {}, c.T, sweep(1, 12, opt), out, "full form");
   // Time-symmetric steps proportional to the model's time scale of the closest encounter
   // (integrate_reversible): h0 is the first step, the largest of the run (the stars start
   // far apart); the smallest is about 1/230 of it.
   const std::vector<double> first_steps = geometric(0.24, 0.01, opt.quick ? 2.0 : std::sqrt(2.0));
   add_tfem_reversible_tasks<k4>(p, {}, c.T, first_steps, out);
+  add_tfem_reversible_tasks<k6>(p, {}, c.T, first_steps, out);
   add_tfem_reversible_tasks<k6_full>(p, {}, c.T, first_steps, out, "full form");
   // The discrete gradient's error follows the tolerance (both O(h^2)): 1e-9 is the first to
   // reach 1e-8, 1.9 million steps.
