@@ -122,6 +122,11 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     TFEM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TFEM_BENCH_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
+  # The step size controllers of integrate_adaptive on Pleiades by their counts (docs/adaptive.md).
+  add_executable(bench_adaptive_controllers adaptive_controllers.cpp)
+  target_link_libraries(bench_adaptive_controllers PRIVATE
+    wp_pleiades_k4_gauss_4 wp_pleiades_k6_gauss_6 wp_pleiades_k6_gauss_6_full)
+
   # One run of the work-precision study per process, for callgrind or perf
   # (docs/bench/profile_work_precision.md); -g for the split by source file.
   add_executable(bench_wp_profile wp_profile.cpp)

@@ -35,7 +35,7 @@ struct pleiades_run {
 };
 
 template <class Scheme>
-pleiades_run<Scheme> run(double tol) {
+pleiades_run<Scheme> run(double tol, tfem::step_size_control control = {}) {
   pleiades_run<Scheme> out;
   const typename Scheme::parameters P{};
   tfem::cg_stepper<Scheme> stepper(P);
@@ -44,7 +44,7 @@ pleiades_run<Scheme> run(double tol) {
   out.H0 = Scheme::hamiltonian(P, z.data());
   out.result = tfem::integrate_adaptive(stepper, z, 0.0, 3.0, 1e-3, {tol, tol}, [&](const auto& s, double) {
     out.max_dH = std::fmax(out.max_dH, std::fabs(Scheme::hamiltonian(P, s.data()) - out.H0));
-  });
+  }, control);
   for (int i = 0; i < 28; ++i) {
     const int block = i / 7, b = i % 7, c = 2 * b + block % 2;  // the model's q = (x0, y0, x1, ...)
     const double v = block < 2 ? z[c] : z[14 + c] / double(b + 1);
@@ -66,7 +66,8 @@ TEST(Pleiades, ModelStartsFromTheTestSetsInitialValues) {
 }
 
 TEST(Pleiades, GaussFourReachesTheTestSetsReference) {
-  // Measured: 2154 steps (7 rejected), h from 2.4e-5 to 1.8e-2, error 1.0e-10.
+  // Measured: 2757 steps (2 rejected), error 1.3e-10 (the PI controller; the elementary one:
+  // 2154 steps, 6 rejected, 9.9e-11).
   constexpr double tol = 1e-8;
   const auto r = run<tfem_generated::pleiades_k4_gauss_4::scheme>(tol);
   ASSERT_TRUE(r.result.ok()) << r.result.message();
@@ -76,6 +77,44 @@ TEST(Pleiades, GaussFourReachesTheTestSetsReference) {
   EXPECT_LE(r.error, 1e-9);
   // The close encounters need steps far below the rest of the interval's.
   EXPECT_GT(r.result.h_max_used / r.result.h_min_used, 100.0);
+}
+
+double rejected_fraction(const tfem::integrate_result& r) {
+  return double(r.rejected) / double(r.steps + r.rejected);
+}
+
+TEST(Pleiades, PiControllerRejectsFewerStepsThanTheElementaryOne) {
+  // Measured at tol 1e-2: PI 181 steps, 32 rejected (15%), error 4.9e-6; elementary 142
+  // steps, 51 rejected (26%), error 9.4e-6.
+  using S = tfem_generated::pleiades_k4_gauss_4::scheme;
+  tfem::step_size_control elementary;
+  elementary.b1 = 1.0, elementary.b2 = 0.0, elementary.a2 = 0.0;
+  const auto pi = run<S>(1e-2);
+  const auto el = run<S>(1e-2, elementary);
+  ASSERT_TRUE(pi.result.ok()) << pi.result.message();
+  ASSERT_TRUE(el.result.ok()) << el.result.message();
+  std::printf("pleiades, cG(4) gauss:4, tol 1e-2: PI %zu steps (%zu rejected), error %.3g; elementary %zu (%zu), "
+              "error %.3g\n",
+              pi.result.steps, pi.result.rejected, pi.error, el.result.steps, el.result.rejected, el.error);
+  EXPECT_LT(rejected_fraction(pi.result), 0.2);
+  EXPECT_LT(double(pi.result.rejected), 0.8 * double(el.result.rejected));
+  EXPECT_LE(pi.error, 1e-4);
+}
+
+TEST(Pleiades, ErrorFallsFasterThanTheToleranceAndFewStepsAreRejected) {
+  // The estimate (end value minus predictor) is of order k + 1, the error of order 2k:
+  // 100x tighter tolerance, error about 100^(2k/(k+1)) = 1.6e3 (k = 4) times smaller, or
+  // more (the encounters dominate). Measured: tol 1e-2 error 4.9e-6, tol 1e-4 error 1.2e-10
+  // (429 steps, 21 rejected, 4.7%).
+  using S = tfem_generated::pleiades_k4_gauss_4::scheme;
+  const auto loose = run<S>(1e-2);
+  const auto tight = run<S>(1e-4);
+  ASSERT_TRUE(loose.result.ok()) << loose.result.message();
+  ASSERT_TRUE(tight.result.ok()) << tight.result.message();
+  std::printf("pleiades, cG(4) gauss:4: tol 1e-2 error %.3g; tol 1e-4 error %.3g, %zu steps (%zu rejected)\n",
+              loose.error, tight.error, tight.result.steps, tight.result.rejected);
+  EXPECT_LE(tight.error, 1e-3 * loose.error);
+  EXPECT_LT(rejected_fraction(tight.result), 0.1);
 }
 
 TEST(Pleiades, DiscreteGradientKeepsEnergyThroughTheEncounters) {
