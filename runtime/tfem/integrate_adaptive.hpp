@@ -29,8 +29,9 @@ struct step_tolerances {
 // and h_{n-1} those of the previous accepted step. The default b1 = 0.7, b2 = -0.4 is the
 // PI controller of Gustafsson (Hairer & Wanner II, IV.2; 0.7/q and 0.4/q): on Pleiades it
 // rejects about half as many steps as the elementary controller b1 = 1, b2 = a2 = 0 of
-// Hairer, Norsett & Wanner I, II.4, for 5-20% fewer evaluations at equal final error
-// (docs/adaptive.md). b1 = b2 = a2 = 1/4 is Soderlind's H211b filter (ACM TOMS 29 (2003)).
+// Hairer, Norsett & Wanner I, II.4, at about the same evaluations for equal final error
+// (docs/adaptive.md, "The controller"). b1 = b2 = a2 = 1/4 is Soderlind's H211b filter
+// (ACM TOMS 29 (2003)).
 // The first step, and the first after a rejection, use the elementary rule; no growth
 // right after a rejection; a failed iteration retries with h fac_failed. h stays in
 // [h_min, h_max]; a step that would need less than h_min ends the integration with
