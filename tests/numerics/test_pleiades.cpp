@@ -118,7 +118,7 @@ TEST(Pleiades, ErrorFallsFasterThanTheToleranceAndFewStepsAreRejected) {
 }
 
 TEST(Pleiades, DiscreteGradientKeepsEnergyThroughTheEncounters) {
-  // Measured: 19 157 steps, error 9.4e-5, max |dH| 2.7e-12 = 5.9e-14 |H0|.
+  // Measured: 24 496 steps, error 5.8e-5, max |dH| 2.6e-12 = 5.7e-14 |H0|.
   const auto r = run<tfem_generated::pleiades_k1_discrete_gradient::scheme>(1e-5);
   ASSERT_TRUE(r.result.ok()) << r.result.message();
   std::printf("pleiades, discrete-gradient, tol 1e-5: %zu steps (%zu rejected), error %.3g, max |dH| %.3g (H0 = %.6g)\n",
