@@ -33,7 +33,11 @@ point run(const controller& c, double tol, bool print) {
   typename tfem::cg_stepper<Scheme>::state_type z;
   const auto z0 = problem.initial_state();
   for (int i = 0; i < bench::pleiades::n_state; ++i) z[i] = z0[i];
-  const auto r = tfem::integrate_adaptive(stepper, z, 0.0, 3.0, 1e-3, {tol, tol}, [](const auto&, double) {}, c.control);
+  // A run that creeps towards h_min (H211b at tight tolerances in the eliminated form) is
+  // stopped after 2e5 steps and counted as not reaching anything.
+  std::size_t nodes = 0;
+  const auto r = tfem::integrate_adaptive(
+      stepper, z, 0.0, 3.0, 1e-3, {tol, tol}, [&](const auto&, double) { return ++nodes <= 200000; }, c.control);
   double error = 0.0;
   for (int i = 0; i < bench::pleiades::n_state; ++i)
     error = std::fmax(error, std::fabs(bench::pleiades::test_set_component(z.data(), i) - bench::pleiades::test_set_t3[i]));
@@ -42,8 +46,8 @@ point run(const controller& c, double tol, bool print) {
   if (print)
     std::printf("| cG(%d) %s | %s | %.0e | %zu | %zu (%.0f%%) | %.2f | %.0f | %.1e |\n", Scheme::k,
                 Scheme::form, c.name, tol, r.steps, r.rejected, 100.0 * double(r.rejected) / attempts,
-                double(r.fixed_point_sweeps) / attempts, evaluations, r.ok() ? error : NAN);
-  return {r.ok() ? error : NAN, evaluations};
+                double(r.fixed_point_sweeps) / attempts, evaluations, r.ok() && !r.stopped ? error : NAN);
+  return {r.ok() && !r.stopped ? error : NAN, evaluations};
 }
 
 // Evaluations to reach `target`, log-log between consecutive tolerances whose errors bracket
@@ -68,9 +72,11 @@ void compare(const std::vector<controller>& controllers, const std::vector<doubl
   for (const auto& c : controllers) {
     std::vector<point> curve;
     for (const double tol : tols) curve.push_back(run<Scheme>(c, tol, true));
-    char line[256];
-    std::snprintf(line, sizeof line, "| cG(%d) %s | %s | %.0f | %.0f | %.0f |", Scheme::k, Scheme::form, c.name,
-                  evaluations_at(curve, 1e-7), evaluations_at(curve, 1e-10), evaluations_at(curve, 1e-12));
+    std::string line = "| cG(" + std::to_string(Scheme::k) + ") " + Scheme::form + " | " + c.name + " |";
+    for (const double target : {1e-7, 1e-10, 1e-12}) {
+      const double e = evaluations_at(curve, target);
+      line += std::isnan(e) ? std::string(" - |") : " " + std::to_string(long(std::lround(e))) + " |";
+    }
     summary.push_back(line);
   }
 }
