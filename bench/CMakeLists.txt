@@ -68,8 +68,9 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
   list(APPEND wp_steppers wp_kepler_k1_discrete_gradient)
   # Pleiades also in the full form: in the eliminated form the error and the estimate stop
   # falling at tight tolerances, likely because its momentum update divides the q increments
-  # by h (bench/tfem_adaptive.cpp).
-  foreach(k 2 4)
+  # by h (bench/tfem_adaptive.cpp); above that floor the eliminated form is the cheaper one
+  # (half the unknowns, fewer sweeps per step).
+  foreach(k 2 4 6)
     tfem_add_stepper(wp_pleiades_k${k}_gauss_${k} MODEL ${PROJECT_SOURCE_DIR}/models/pleiades.toml K ${k} QUADRATURE gauss:${k})
     list(APPEND wp_steppers wp_pleiades_k${k}_gauss_${k})
   endforeach()
@@ -121,6 +122,11 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     TFEM_BENCH_TFEM="$<TARGET_FILE:tfem>"
     TFEM_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TFEM_BENCH_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
+
+  # The step size controllers of integrate_adaptive on Pleiades by their counts (docs/adaptive.md).
+  add_executable(bench_adaptive_controllers adaptive_controllers.cpp)
+  target_link_libraries(bench_adaptive_controllers PRIVATE
+    wp_pleiades_k4_gauss_4 wp_pleiades_k6_gauss_6 wp_pleiades_k6_gauss_6_full)
 
   # One run of the work-precision study per process, for callgrind or perf
   # (docs/bench/profile_work_precision.md); -g for the split by source file.
