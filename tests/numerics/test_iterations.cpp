@@ -162,9 +162,11 @@ TEST(Iterations, GaussSeidelSweepNeedsFewerSweepsForTheSameRoot) {
 // A natural system with a constant diagonal M is separable too (the header's gradient_q is
 // dV/dq, gradient_p is M^-1 p): the outer solar system in the full form, cG(2) gauss:2,
 // h = 10 days, 2000 steps, measured 4.00 against 6.00 sweeps per step.
+#ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
 TEST(Iterations, GaussSeidelSweepOfANaturalSystemWithConstantMass) {
   EXPECT_LE(gauss_seidel_against_jacobi<tfem_generated::solar_system_k2_gauss_2_full::scheme>(10.0, 2000), 0.75);
 }
+#endif
 
 template <class S>
 void expect_energy_kept(const char* name, double h, std::size_t n) {
