@@ -552,11 +552,7 @@ class cg_stepper {
       if (Scheme::gradient(parameters_, z2.data(), g.data()) != 0) return newton_status::singular_mass_matrix;
       const double g2 = g.squaredNorm();
       if (g2 > 0.0 && std::isfinite(g2)) d -= (f / g2) * g.template cast<long double>();
-      const lstate end = z1 + d;
-      z_end = end.template cast<double>();
-      if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
-      else compensation_end.setZero();
-      return newton_status::converged;
+      return finish_refinement(z1 + d, z_end, compensation_end);
     } else {
       static_assert(n_unknowns == n_state, "the residual refinement is for the full form with k = 1 ((26), (47))");
       lstate d = x.template cast<long double>(), R;
@@ -580,12 +576,16 @@ class cg_stepper {
         const long double floor = 4 * LDBL_EPSILON * (d.cwiseAbs().maxCoeff() + z1.cwiseAbs().maxCoeff());
         if (correction.cwiseAbs().maxCoeff() <= floor) break;
       }
-      const lstate end = z1 + d;
-      z_end = end.template cast<double>();
-      if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
-      else compensation_end.setZero();
-      return newton_status::converged;
+      return finish_refinement(z1 + d, z_end, compensation_end);
     }
+  }
+  // The refined end value in long double: z is its rounding and the compensation the rest.
+  newton_status finish_refinement(const Eigen::Matrix<long double, n_state, 1>& end, state_type& z_end,
+                                  state_type& compensation_end) const {
+    z_end = end.template cast<double>();
+    if (compensated_) compensation_end = (z_end.template cast<long double>() - end).template cast<double>();
+    else compensation_end.setZero();
+    return newton_status::converged;
   }
   static constexpr int refinement_sweeps = 1;
   static constexpr int max_fixed_point_refinement_sweeps = 6;
