@@ -1,5 +1,5 @@
 # tfem_add_stepper(<target> MODEL <file.toml> K <k> QUADRATURE <rule> [FORM auto|full|eliminated]
-#                  [ITERATION auto|fixed-point|simplified-newton|newton] [BATCH <W>])
+#                  [ITERATION auto|fixed-point|simplified-newton|newton] [BATCH <W>] [SIMD_STAGES])
 #
 # Generates the cG(k) stepper header for a model at build time and makes it
 # available as the INTERFACE library <target>: link it and
@@ -9,13 +9,16 @@
 # the default iteration of tfem::cg_stepper for it. BATCH W (tfem gen --batch W) makes the
 # header usable by tfem::batch_stepper too, W trajectories in SIMD lanes (the full stage form
 # of gauss:k; tfem/batch_stepper.hpp needs xsimd: link tfem::batch; docs/batch.md).
+# SIMD_STAGES (tfem gen --simd-stages) evaluates the k stage gradients of each sweep side by
+# side in SIMD lanes (full stage form of gauss:k); the target then links tfem::batch (xsimd),
+# and its users should compile with -march=native (docs/iterations.md).
 #
 # The generator is the executable target tfem::tfem and the runtime the INTERFACE target
 # tfem::runtime: both exist after find_package(tfem CONFIG) (imported from an installed
 # tfem) and after add_subdirectory(<tfem source tree>) (built with the project). Targets
 # are global, unlike variables, so the function works from any directory of the project.
 function(tfem_add_stepper target)
-  cmake_parse_arguments(ARG "" "MODEL;K;QUADRATURE;FORM;ITERATION;BATCH" "" ${ARGN})
+  cmake_parse_arguments(ARG "SIMD_STAGES" "MODEL;K;QUADRATURE;FORM;ITERATION;BATCH" "" ${ARGN})
   if(NOT ARG_FORM)
     set(ARG_FORM auto)
   endif()
@@ -31,6 +34,12 @@ function(tfem_add_stepper target)
       message(FATAL_ERROR "tfem_add_stepper(${target}): BATCH must be a number of lanes, got '${ARG_BATCH}'")
     endif()
     set(batch_args --batch ${ARG_BATCH})
+  endif()
+  if(ARG_SIMD_STAGES)
+    if(NOT TARGET tfem::batch)
+      message(FATAL_ERROR "tfem_add_stepper(${target}): SIMD_STAGES needs xsimd (Debian libxsimd-dev), which was not found")
+    endif()
+    list(APPEND batch_args --simd-stages)
   endif()
   if(NOT ARG_MODEL OR NOT ARG_K OR NOT ARG_QUADRATURE)
     message(FATAL_ERROR "tfem_add_stepper(${target}): MODEL, K and QUADRATURE are required")
@@ -66,4 +75,7 @@ function(tfem_add_stepper target)
   add_dependencies(${target} ${target}_header)
   target_include_directories(${target} INTERFACE "${dir}")
   target_link_libraries(${target} INTERFACE tfem::runtime)
+  if(ARG_SIMD_STAGES)
+    target_link_libraries(${target} INTERFACE tfem::batch)
+  endif()
 endfunction()

@@ -234,6 +234,10 @@ int main(int argc, char** argv) {
   gen->add_option("--batch", batch,
                   "W = 1, 2, 4 or 8: also for tfem::batch_stepper, W trajectories in SIMD lanes (the full stage form of gauss:k; "
                   "docs/batch.md)");
+  bool simd_stages = false;
+  gen->add_flag("--simd-stages", simd_stages,
+                "evaluate the k stage gradients of each sweep side by side in SIMD lanes (the full stage form of gauss:k; "
+                "needs xsimd and pays off with -march=native; docs/iterations.md)");
 
   double h = NAN, T = NAN;
   std::string out_dir = "tfem-out";
@@ -480,7 +484,7 @@ int main(int argc, char** argv) {
     // model's [scene], name the file and the key instead.
     auto generate_named = [&]() {
       try {
-        return generate(m, k, q, label.empty() ? model_path : label, form, iteration, batch);
+        return generate(m, k, q, label.empty() ? model_path : label, form, iteration, batch, simd_stages);
       } catch (const std::invalid_argument& e) {
         std::string msg = e.what();
         auto from_scene = [&](const std::string& opt, const std::string& key, bool given) {

@@ -169,6 +169,17 @@ bool header_writer::split_gradient() const {
 // (forms::corrected_stage_gauss_seidel_map, chosen by tfem::has_split_gradient).
 bool header_writer::gauss_seidel() const { return split_gradient() && !plan_.energy_correction; }
 
+// dH/dp = M(q)^-1 p is linear in p: one evaluation at the current stages gives dH/dq and
+// M(q)^-1 from shared subexpressions (the trigonometry of a linkage), and M^-1 then maps the
+// new p stages. Closed-form inverse only (n <= 3); not for the energy-corrected map (its own
+// sweep) nor with lane kernels: tfem::batch_stepper sweeps Jacobi style, and with the stages in
+// SIMD lanes the extra outputs and products cost more than the sweeps saved (double pendulum
+// cG(5), h = 1.5/48: 6.06 against 7.54 sweeps per step, but 26.2 against 21.9 us per run).
+bool header_writer::mass_gauss_seidel() const {
+  return plan_.stage_unknowns && !eliminated() && m_.natural() && n_ <= 3 && !split_gradient() &&
+         !plan_.energy_correction && !lane_kernels() && o_.iteration != emitted_iteration::newton;
+}
+
 // Unknowns per state component: k nodal increments, or one stage increment per node of the
 // rule in the stage form (more than k only for discrete-gradient:N with N > k).
 int header_writer::stage_count() const {
@@ -187,7 +198,8 @@ void header_writer::includes() {
     out_ << "#include <tfem/forms/discrete_gradient.hpp>\n#include <tfem/forms/nodal_form.hpp>\n";
   else if (plan_.stage_unknowns) out_ << "#include <tfem/forms/stage_form.hpp>\n";
   else out_ << "#include <tfem/forms/nodal_form.hpp>\n";
-  if (o_.batch > 0) out_ << "#include <tfem/lanes.hpp>\n";
+  if (o_.simd_stages) out_ << "#include <tfem/forms/stage_lanes.hpp>\n";
+  if (lane_kernels()) out_ << "#include <tfem/lanes.hpp>\n";
 }
 
 void header_writer::banner() {
@@ -227,11 +239,16 @@ void header_writer::banner() {
        << "// Regenerate: tfem gen " << o_.source_label << " --k " << plan_.k << " --quadrature "
        << plan_.requested.name()
        << (o_.iteration == emitted_iteration::automatic ? "" : " --iteration " + iteration_name(o_.iteration))
-       << (o_.batch > 0 ? " --batch " + std::to_string(o_.batch) : std::string()) << " -o <file>\n";
-  if (o_.batch > 0)
-    out_ << "// Batch: gradient, gradient_q and gradient_p are templates on the lane type T (double, long\n"
+       << (o_.batch > 0 ? " --batch " + std::to_string(o_.batch) : std::string())
+       << (o_.simd_stages ? " --simd-stages" : "") << " -o <file>\n";
+  if (lane_kernels())
+    out_ << "// Lanes: gradient, gradient_q and gradient_p are templates on the lane type T (double, long\n"
          << "// double, a SIMD batch): unqualified math calls found by argument-dependent lookup, and\n"
-         << "// faults returned as a mask of lanes (tfem/lanes.hpp); for tfem::batch_stepper (docs/batch.md).\n";
+         << "// faults returned as a mask of lanes (tfem/lanes.hpp); for "
+         << (o_.batch > 0 ? "tfem::batch_stepper (docs/batch.md)" : "")
+         << (o_.batch > 0 && o_.simd_stages ? " and " : "")
+         << (o_.simd_stages ? "the stage gradients of a sweep side by side\n// (tfem/forms/stage_lanes.hpp)" : "")
+         << ".\n";
 }
 
 void header_writer::sizes() {
@@ -633,11 +650,11 @@ emitted_iteration parse_iteration(const std::string& name) {
                               name + "')");
 }
 
-std::string scheme_namespace(const derived_model& m, const scheme_plan& p, emitted_iteration it) {
+std::string scheme_namespace(const derived_model& m, const scheme_plan& p, emitted_iteration it, bool simd_stages) {
   std::string id = iteration_name(it);
   std::replace(id.begin(), id.end(), '-', '_');
   return "tfem_generated::" + m.source.name + "_k" + std::to_string(p.k) + "_" + p.requested.identifier() +
-         (p.form_forced ? "_" + form_name(p.form) : "") + (it == emitted_iteration::automatic ? "" : "_" + id);
+         (p.form_forced ? "_" + form_name(p.form) : "") + (it == emitted_iteration::automatic ? "" : "_" + id) + (simd_stages ? "_simd_stages" : "");
 }
 
 std::string emit_header(const derived_model& m, const scheme_tables& s, const scheme_plan& plan,

@@ -57,14 +57,21 @@ const char* nodal_mapping =
 }  // namespace
 
 void header_writer::stage_members() {
+  // --simd-stages: the same forms with the stage gradients from SIMD lanes (stage_lanes.hpp).
+  const std::string lanes = o_.simd_stages ? "stage_lanes_" : "stage_";
   out_ << "  // Residual in the stage increments y: R_l = Y_l - h sum_m a_lm Jmat grad H(z_1 + Y_m).\n"
-       << delegate("residual", "y", "R", "stage_residual") << "\n"
+       << delegate("residual", "y", "R", lanes + "residual") << "\n"
        << "  // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).\n"
-       << delegate("fixed_point_map", "y", "phi", "stage_fixed_point_map") << "\n";
+       << delegate("fixed_point_map", "y", "phi", lanes + "fixed_point_map") << "\n";
   if (gauss_seidel())
     out_ << "  // The same fixed point swept Gauss-Seidel style (H = T(p) + V(q)): the p stages from the\n"
          << "  // current q stages, then the q stages from the new p stages.\n"
-         << delegate("gauss_seidel_map", "y", "phi", "stage_gauss_seidel_map") << "\n";
+         << delegate("gauss_seidel_map", "y", "phi", lanes + "gauss_seidel_map") << "\n";
+  if (mass_gauss_seidel())
+    out_ << "  // The same fixed point swept Gauss-Seidel style for dH/dp = M(q)^-1 p: the p stages from\n"
+         << "  // dH/dq at the current stages, then the q stages from M(q)^-1 of those stages applied to\n"
+         << "  // the new p stages.\n"
+         << delegate("mass_gauss_seidel_map", "y", "phi", "stage_mass_gauss_seidel_map") << "\n";
   if (with_tangent()) stage_tangent();
   out_ << "  // Stage form: d_J = sum_l D_Jl Y_l, and Y_l = sum_J N_Jl d_J (e.g. of a predictor's d).\n"
        << "  static int nodes_from_unknowns(const parameters&, const double*, const double* y, double, double* dz) {\n"

@@ -104,7 +104,7 @@ void header_writer::hamiltonian_functions() {
     const std::string text = "  template <class T = double>\n"
                              "  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {\n" +
                              simple_function(m_.grad, gt, "T") + "    return 0;\n  }\n\n";
-    out_ << (batch() ? lane_kernel(text) : text);
+    out_ << (lane_kernels() ? lane_kernel(text) : text);
   }
   if (split_gradient()) {
     // The two halves of grad H, each a function of one half of z only (H = T(p) + V(q)).
@@ -113,7 +113,7 @@ void header_writer::hamiltonian_functions() {
     for (int i = 0; i < n_; ++i) gp.push_back("g[" + std::to_string(i) + "]");
     out_ << "  // H = T(p) + V(q): dH/dq (g[0..ndof)) reads only q = z[0..ndof), dH/dp (g[0..ndof)) only\n"
          << "  // p = z[ndof..n_state), for the Gauss-Seidel sweeps of the fixed point.\n";
-    if (batch()) {
+    if (lane_kernels()) {
       out_ << lane_kernel("  template <class T = double>\n"
                           "  static int gradient_q([[maybe_unused]] const parameters& P, const T* z, T* g) {\n" +
                           simple_function(dq, gq, "T") + "    return 0;\n  }\n");
@@ -162,7 +162,7 @@ void header_writer::natural_split_gradient() {
   std::string velocities;
   for (int i = 0; i < n_; ++i) {
     const std::string m = "Md" + std::to_string(i) + "_";
-    fault += batch() ? "    fault_ |= tfem::lanes::failing(" + m + " > 0);\n" : "    fault_ |= !(" + m + " > 0);\n";
+    fault += lane_kernels() ? "    fault_ |= tfem::lanes::failing(" + m + " > 0);\n" : "    fault_ |= !(" + m + " > 0);\n";
     velocities += "    g[" + std::to_string(i) + "] = z[ndof + " + std::to_string(i) + "] / " + m + ";\n";
   }
   const std::string q_text = "  template <class T = double>\n"
@@ -173,7 +173,7 @@ void header_writer::natural_split_gradient() {
                              simple_function(masses, mq, "T") + fault + velocities + "    return fault_;\n  }\n";
   out_ << "  // Constant diagonal M: dH/dq = dV/dq (g[0..ndof)) reads only q = z[0..ndof), dH/dp = M^-1 p\n"
        << "  // (g[0..ndof)) only p = z[ndof..n_state), for the Gauss-Seidel sweeps of the fixed point.\n"
-       << (batch() ? lane_kernel(q_text) + lane_kernel(p_text) : q_text + p_text) << "\n";
+       << (lane_kernels() ? lane_kernel(q_text) + lane_kernel(p_text) : q_text + p_text) << "\n";
 }
 
 void header_writer::natural_functions(bool with_hessian) {
@@ -183,12 +183,13 @@ void header_writer::natural_functions(bool with_hessian) {
   // over determinant, straight-line scalars): Eigen's general LLT solve costs several times
   // more for such sizes (measured with callgrind in tfem bench). Larger systems keep LLT.
   auto emit = [&](int what) {
-    // --batch: the gradient's text through lane_kernel (the others are for double only).
+    // Lane kernels: the gradient's text through lane_kernel (the others are for double only).
     std::ostringstream kept;
-    if (batch() && what == 1) std::swap(out_, kept);
+    const bool lanes = lane_kernels() && what == 1;
+    if (lanes) std::swap(out_, kept);
     if (n_ <= 3) natural_function_small(st, pat, what);
     else natural_function(st, pat, what);
-    if (batch() && what == 1) {
+    if (lanes) {
       std::swap(out_, kept);
       out_ << lane_kernel(kept.str());
     }
@@ -197,12 +198,15 @@ void header_writer::natural_functions(bool with_hessian) {
   if (with_hessian) pattern_decl(pat);
   emit(1);
   if (split_gradient()) natural_split_gradient();
+  if (mass_gauss_seidel()) natural_function_small(st, pat, 3);  // n <= 3, double only
   if (with_hessian) emit(2);
 }
 
 
 // The natural form for n <= 3 as straight-line scalar code (see natural_functions).
-// what: 0 hamiltonian, 1 gradient, 2 gradient_hessian. Internal names end in '_'
+// what: 0 hamiltonian, 1 gradient, 2 gradient_hessian, 3 gradient_inverse_mass (the
+// gradient and M(q)^-1, for the Gauss-Seidel sweep of mass_gauss_seidel()). Internal names
+// end in '_'
 // (reserved in model files), so they cannot clash with the model's names.
 void header_writer::natural_function_small(const natural_structure& st, const std::vector<hessian_entry>& pat, int what) {
   const int n = n_;
@@ -266,7 +270,9 @@ void header_writer::natural_function_small(const natural_structure& st, const st
       "template <class T = double>\n  static T hamiltonian([[maybe_unused]] const parameters& P, const T* z) {",
       "template <class T = double>\n  static int gradient([[maybe_unused]] const parameters& P, const T* z, T* g) {",
       "template <class T = double>\n"
-      "  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {"};
+      "  static int gradient_hessian([[maybe_unused]] const parameters& P, const T* z, T* g, T* hs) {",
+      "template <class T = double>\n"
+      "  static int gradient_inverse_mass([[maybe_unused]] const parameters& P, const T* z, T* g, T* mi) {"};
   static const char* doc[] = {
       "  // H = 1/2 p' M(q)^-1 p + V(q); NaN if M(q) is not positive definite. T = long double serves\n"
       "  // the round-off guards of (26) and (47).\n",
@@ -275,7 +281,10 @@ void header_writer::natural_function_small(const natural_structure& st, const st
       "  // T = long double serves the extended-precision refinement of (26) and (47) (cg_stepper).\n",
       "  // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),\n"
       "  // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.\n"
-      "  // Returns 1 if M(q) is not positive definite.\n"};
+      "  // Returns 1 if M(q) is not positive definite.\n",
+      "  // grad H at z as gradient() computes it, and M(q)^-1 (mi, row-major ndof x ndof) from the\n"
+      "  // same subexpressions: the sweep of tfem::forms::stage_mass_gauss_seidel_map applies it to\n"
+      "  // the new p stages. Returns 1 if M(q) is not positive definite.\n"};
   out_ << doc[what] << "  " << sig[what] << "\n" << names.declarations("    ", "z", T) << temps;
   for (std::size_t e = 0; e < exprs.size(); ++e)
     out_ << "    const " << T << " " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
@@ -345,6 +354,9 @@ void header_writer::natural_function_small(const natural_structure& st, const st
     out_ << ";\n";
   }
   for (int i = 0; i < n; ++i) out_ << "    g[" << n + i << "] = v" << i << "_;\n";
+  if (what == 3)
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) out_ << "    mi[" << r * n + c << "] = " << inv(r, c) << ";\n";
   if (what == 2) {
     for (int j = 0; j < n; ++j) {
       if (!st.dM_nonzero[j]) continue;
@@ -476,7 +488,7 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
   const std::string type = "T";
   bool any_dM = false;
   for (int i = 0; i < n; ++i) any_dM = any_dM || st.dM_nonzero[i];
-  if (batch() && what == 1) {
+  if (lane_kernels() && what == 1) {
     // SIMD lanes are no Eigen scalars: a diagonal constant M as an array, v_i = p_i / M_ii.
     if (!diagonal || any_dM)
       throw std::invalid_argument("--batch: a natural system of more than 3 degrees of freedom needs a constant "

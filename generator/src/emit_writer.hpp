@@ -77,7 +77,7 @@ class header_writer {
   std::string write();
 
  private:
-  std::string ns() const { return scheme_namespace(m_, plan_, o_.iteration); }
+  std::string ns() const { return scheme_namespace(m_, plan_, o_.iteration, o_.simd_stages); }
   bool eliminated() const { return plan_.form == system_form::eliminated; }
   bool rule_based() const { return plan_.integrals == integral_kind::quadrature_rule; }
   // What the chosen iteration uses (emit.hpp, emitted_iteration).
@@ -89,13 +89,17 @@ class header_writer {
   }
   int n_unknowns() const;
   // --batch: the sweep kernels for SIMD lanes too (emit_options::batch, lane_kernel).
-  bool batch() const { return o_.batch > 0; }
+  // The sweeps' kernels as templates usable with a SIMD lane type (--batch, --simd-stages).
+  bool lane_kernels() const { return o_.batch > 0 || o_.simd_stages; }
   int stage_count() const;
   // H = T(p) + V(q) in the stage form: dH/dq and dH/dp as kernels of their own
   // (gradient_q, gradient_p), for the fixed point's Gauss-Seidel sweeps.
   bool split_gradient() const;
   // ... and the uncorrected sweep as a member (gauss_seidel_map).
   bool gauss_seidel() const;
+  // A natural system with a q-dependent M (n <= 3, stage form): the Gauss-Seidel sweep that
+  // applies M(q)^-1 of the current q stages to the new p stages (mass_gauss_seidel_map).
+  bool mass_gauss_seidel() const;
   // The tangent is assembled by loops (runtime/tfem/forms) instead of one assignment per entry.
   bool loop_tangent() const { return n_unknowns() > o_.max_unrolled_unknowns; }
 

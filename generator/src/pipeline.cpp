@@ -33,19 +33,24 @@ void check_scheme_request(int k, const quadrature_spec& q) {
 }
 
 generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
-                          form_request form, emitted_iteration iteration, int batch) {
+                          form_request form, emitted_iteration iteration, int batch, bool simd_stages) {
   check_scheme_request(k, q);
   // The lanes of tfem::batch_stepper: double, or a SIMD register of 2, 4 or 8 doubles.
   if (batch != 0 && batch != 1 && batch != 2 && batch != 4 && batch != 8)
     throw std::invalid_argument("--batch: the number of lanes must be 1, 2, 4 or 8 (got " + std::to_string(batch) + ")");
-  if (batch > 0 && form == form_request::eliminated)
-    throw std::invalid_argument("--batch: the batch stepper runs the full stage form; use --form full or auto");
+  // Both run the full stage form's sweeps with lane kernels.
+  const bool lanes = batch > 0 || simd_stages;
+  const std::string flag = batch > 0 ? "--batch" : "--simd-stages";
+  const std::string runs = batch > 0 ? "the batch stepper runs" : "the SIMD stages run";
+  const std::string needs = batch > 0 ? "the batch stepper needs" : "the SIMD stages need";
+  if (lanes && form == form_request::eliminated)
+    throw std::invalid_argument(flag + ": " + runs + " the full stage form; use --form full or auto");
   generated_scheme g;
   g.model = derive(m);
-  g.plan = plan_scheme(g.model, k, q, batch > 0 ? form_request::full : form);
-  if (batch > 0 && (!g.plan.stage_unknowns || g.plan.energy_correction ||
-                    g.plan.integrals != integral_kind::quadrature_rule || g.plan.rule.nodes.size() != static_cast<std::size_t>(k)))
-    throw std::invalid_argument("--batch: the batch stepper needs a rule of k nodes without energy correction "
+  g.plan = plan_scheme(g.model, k, q, lanes ? form_request::full : form);
+  if (lanes && (!g.plan.stage_unknowns || g.plan.energy_correction ||
+                g.plan.integrals != integral_kind::quadrature_rule || g.plan.rule.nodes.size() != static_cast<std::size_t>(k)))
+    throw std::invalid_argument(flag + ": " + needs + " a rule of k nodes without energy correction "
                                 "(gauss:k, midpoint for k = 1; got '" + q.name() + "' with k = " + std::to_string(k) + ")");
   if (g.plan.energy_correction &&
       (iteration == emitted_iteration::newton || iteration == emitted_iteration::simplified_newton))
@@ -63,8 +68,9 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
   opt.source_label = source_label;
   opt.iteration = iteration;
   opt.batch = batch;
+  opt.simd_stages = simd_stages;
   g.header = emit_header(g.model, g.tables, g.plan, opt);
-  g.namespace_name = scheme_namespace(g.model, g.plan, iteration);
+  g.namespace_name = scheme_namespace(g.model, g.plan, iteration, simd_stages);
   return g;
 }
 

@@ -412,6 +412,11 @@ class cg_stepper {
           return Scheme::gauss_seidel_map(parameters_, z1.data(), u.data(), h, phi.data());
         };
         return fixed_point_solve<n_unknowns>(x, state_norm, map, q_stage_increment, options_, control);
+      } else if constexpr (has_mass_gauss_seidel_map<Scheme>::value) {
+        auto map = [&](const unknowns_type& u, unknowns_type& phi) {
+          return Scheme::mass_gauss_seidel_map(parameters_, z1.data(), u.data(), h, phi.data());
+        };
+        return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
       } else if constexpr (supports_fixed_point<Scheme>()) {
         auto map = [&](const unknowns_type& u, unknowns_type& phi) {
           if constexpr (has_fixed_point_map<Scheme>::value) {

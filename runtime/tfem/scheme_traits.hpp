@@ -39,6 +39,16 @@ struct has_gauss_seidel_map<S, std::void_t<decltype(S::gauss_seidel_map(
                                    std::declval<const typename S::parameters&>(), std::declval<const double*>(),
                                    std::declval<const double*>(), 0.0, std::declval<double*>()))>> : std::true_type {};
 
+// The Gauss-Seidel sweep of a natural system with a q-dependent M
+// (forms::stage_mass_gauss_seidel_map): it reads the p stages too.
+template <class S, class = void>
+struct has_mass_gauss_seidel_map : std::false_type {};
+template <class S>
+struct has_mass_gauss_seidel_map<S, std::void_t<decltype(S::mass_gauss_seidel_map(
+                                        std::declval<const typename S::parameters&>(), std::declval<const double*>(),
+                                        std::declval<const double*>(), 0.0, std::declval<double*>()))>>
+    : std::true_type {};
+
 // The two halves of grad H for H = T(p) + V(q): gradient_q reads only q, gradient_p only p
 // (emitted for separable stage forms, with or without the energy correction).
 template <class S, class = void>

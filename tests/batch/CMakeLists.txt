@@ -33,3 +33,20 @@ foreach(variant exact contracted)
   endif()
   gtest_discover_tests(test_batch_stepper_${variant} TEST_PREFIX "${variant}.")
 endforeach()
+
+# --simd-stages (tfem/forms/stage_lanes.hpp): the k stage gradients of a sweep in SIMD lanes,
+# against the plain header of the same scheme under cg_stepper.
+foreach(case double_pendulum:5 pendulum:3 solar_system:2)
+  string(REPLACE ":" ";" parts "${case}")
+  list(GET parts 0 model)
+  list(GET parts 1 k)
+  tfem_add_stepper(lanes_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE gauss:${k}
+                   ITERATION fixed-point SIMD_STAGES)
+  tfem_add_stepper(plain_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k} QUADRATURE gauss:${k}
+                   ITERATION fixed-point FORM full)
+  list(APPEND stage_lane_steppers lanes_${model}_k${k} plain_${model}_k${k})
+endforeach()
+add_executable(test_stage_lanes test_stage_lanes.cpp)
+target_link_libraries(test_stage_lanes PRIVATE ${stage_lane_steppers} tfem::batch GTest::gtest_main)
+target_compile_options(test_stage_lanes PRIVATE -march=native -Wall -Wextra -Wno-maybe-uninitialized -Wno-uninitialized)
+gtest_discover_tests(test_stage_lanes)

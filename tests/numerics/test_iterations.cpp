@@ -20,6 +20,7 @@
 #include "double_pendulum_k1_discrete_gradient.hpp"
 #include "double_pendulum_k1_gauss_3.hpp"
 #include "double_pendulum_k1_midpoint.hpp"
+#include "double_pendulum_k2_gauss_2.hpp"
 #include "fpu_k1_exact.hpp"
 #include "fpu_k2_gauss_2.hpp"
 #include "fpu_k2_gauss_2_full.hpp"
@@ -128,13 +129,17 @@ TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
 template <class S>
 struct jacobi_only : S {
   static void gauss_seidel_map() = delete;
+  static void mass_gauss_seidel_map() = delete;
 };
+
+template <class S>
+constexpr bool has_any_gauss_seidel = tfem::has_gauss_seidel_map<S>::value || tfem::has_mass_gauss_seidel_map<S>::value;
 
 // The Gauss-Seidel sweep against the Jacobi-style map of the same header: the same root
 // (Newton's, to round-off) in fewer sweeps. Returns the ratio of the sweeps.
 template <class S>
 double gauss_seidel_against_jacobi(double h, std::size_t n) {
-  static_assert(tfem::has_gauss_seidel_map<S>::value && !tfem::has_gauss_seidel_map<jacobi_only<S>>::value);
+  static_assert(has_any_gauss_seidel<S> && !has_any_gauss_seidel<jacobi_only<S>>);
   const auto newton = run<S>(iteration_kind::newton, h, n);
   const auto gs = run<S>(iteration_kind::fixed_point, h, n);
   const auto jacobi = run<jacobi_only<S>>(iteration_kind::fixed_point, h, n);
@@ -167,6 +172,15 @@ TEST(Iterations, GaussSeidelSweepOfANaturalSystemWithConstantMass) {
   EXPECT_LE(gauss_seidel_against_jacobi<tfem_generated::solar_system_k2_gauss_2_full::scheme>(10.0, 2000), 0.75);
 }
 #endif
+
+// A q-dependent M (the double pendulum, cG(2) gauss:2, 2000 steps): the p stages from dH/dq
+// at the current stages, the q stages from M(q)^-1 of those stages times the new p stages
+// (forms::stage_mass_gauss_seidel_map). Measured SWEEPS.
+TEST(Iterations, GaussSeidelSweepOfANaturalSystemWithVaryingMass) {
+  for (const double h : {0.001, 0.01})
+    EXPECT_LE(gauss_seidel_against_jacobi<tfem_generated::double_pendulum_k2_gauss_2::scheme>(h, 2000), 0.8)
+        << "h = " << h;
+}
 
 template <class S>
 void expect_energy_kept(const char* name, double h, std::size_t n) {

@@ -127,6 +127,49 @@ TFEM_FORMS_INLINE int stage_gauss_seidel_map(const typename S::parameters& P, co
   return 0;
 }
 
+// Phi swept Gauss-Seidel style for a natural system with q-dependent mass, H = 1/2 p' M(q)^-1 p
+// + V(q), whose dH/dp = M(q)^-1 p is linear in p. The scheme's gradient_inverse_mass gives
+// dH/dq and M^-1 at the current stages z_1 + Y_m from one set of subexpressions; then
+//   Phi_p,l = -h sum_m a_lm dH/dq(z_1 + Y_m),
+//   Phi_q,l =  h sum_m a_lm M(q_1 + Yq_m)^-1 (p_1 + Phi_p,m).
+// The same k kernel evaluations per sweep as Phi and the same fixed points (at Y = Phi(Y) the
+// second line is dH/dp at the stages). The coupling q <- p, the one that makes a Jacobi sweep
+// of a stiff-ish oscillation contract slowly, is now taken Gauss-Seidel style; only M^-1 and
+// the term -1/2 v' dM/dq v of dH/dq lag a sweep behind. Unlike stage_gauss_seidel_map this map
+// reads the p stages, so the fixed point judges the whole increment.
+template <class S>
+TFEM_FORMS_INLINE int stage_mass_gauss_seidel_map(const typename S::parameters& P, const double* z1,
+                                                  const double* y, double h, double* phi) {
+  constexpr int n = S::ndof, ns = S::n_state;
+  double g[S::n_quad][ns];
+  double mi[S::n_quad][n * n];
+  for (int m = 0; m < S::n_quad; ++m) {
+    double zm[ns];
+    for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
+    if (const int fault = S::gradient_inverse_mass(P, zm, g[m], mi[m])) return fault;
+  }
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
+      phi[l * ns + n + i] = -h * s;
+    }
+  double v[S::n_quad][n];
+  for (int m = 0; m < S::n_quad; ++m)
+    for (int r = 0; r < n; ++r) {
+      double s = 0.0;
+      for (int c = 0; c < n; ++c) s += mi[m][r * n + c] * (z1[n + c] + phi[m * ns + n + c]);
+      v[m][r] = s;
+    }
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * v[m][i];
+      phi[l * ns + i] = h * s;
+    }
+  return 0;
+}
+
 // The tangent dR/dY (column-major, n_unknowns^2) as loops over the blocks and the
 // Hessian pattern: delta_lm Id - h a_lm Jmat Hess H(z_1 + Y_m). For large systems, where
 // the generator's one-assignment-per-entry assembly would not compile in reasonable time;

@@ -44,13 +44,17 @@ struct emit_options {
   // faults as a mask of lanes: tfem/lanes.hpp), and the header declares batch_width = W
   // for tfem::batch_stepper (docs/batch.md). 0: the header is unchanged.
   int batch = 0;
+  // --simd-stages: the same lane kernels, and the stage form's sweeps and residual evaluate
+  // the k stage gradients side by side in SIMD lanes (tfem/forms/stage_lanes.hpp, xsimd).
+  bool simd_stages = false;
 };
 
 // The namespace of a scheme: tfem_generated::<model>_k<K>_<quadrature id>, with
-// _<iteration> appended for an iteration other than automatic.
+// _<iteration> appended for an iteration other than automatic and _simd_stages for a header
+// of --simd-stages (so that it can sit beside the plain header of the same scheme).
 std::string scheme_namespace(const derived_model& m, const scheme_tables& s);
 std::string scheme_namespace(const derived_model& m, const scheme_plan& p,
-                             emitted_iteration it = emitted_iteration::automatic);
+                             emitted_iteration it = emitted_iteration::automatic, bool simd_stages = false);
 
 std::string emit_header(const derived_model& m, const scheme_tables& s, const scheme_plan& plan,
                         const emit_options& opt);

@@ -31,8 +31,11 @@ struct generated_scheme {
 // automatic also names the namespace (_fixed_point, _simplified_newton, _newton).
 // batch > 0: the header is for tfem::batch_stepper with batch lanes too (emit_options::batch);
 // it needs the full stage form of a k-node rule (gauss:k, midpoint), so form auto means full.
+// simd_stages: the stage gradients of a sweep in SIMD lanes (emit_options::simd_stages); the
+// same requirements as batch.
 generated_scheme generate(const model& m, int k, const quadrature_spec& q, const std::string& source_label,
                           form_request form = form_request::automatic,
-                          emitted_iteration iteration = emitted_iteration::automatic, int batch = 0);
+                          emitted_iteration iteration = emitted_iteration::automatic, int batch = 0,
+                          bool simd_stages = false);
 
 }  // namespace tfem::gen
