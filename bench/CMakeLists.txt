@@ -49,6 +49,16 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
       list(APPEND wp_steppers wp_${model}_k1_${rule_id})
     endforeach()
   endforeach()
+  # The double pendulum's higher orders also with their stage gradients in SIMD lanes
+  # (SIMD_STAGES, fixed point only: docs/iterations.md), which is why tfem_bench is built for
+  # the host's instruction set (below).
+  if(TARGET tfem::batch)
+    foreach(k 4 5 6 7 8)
+      tfem_add_stepper(wp_double_pendulum_k${k}_gauss_${k}_simd MODEL ${PROJECT_SOURCE_DIR}/models/double_pendulum.toml
+                       K ${k} QUADRATURE gauss:${k} ITERATION fixed-point SIMD_STAGES)
+      list(APPEND wp_steppers wp_double_pendulum_k${k}_gauss_${k}_simd)
+    endforeach()
+  endif()
   # Kepler (e = 0.6) and the outer solar system: Gauss only. The solar system's k = 2 is the
   # stepper of `--only fixed-point` below (each solar system header compiles in ~10 s).
   foreach(k 1 2 3 4 5 6 7 8)
@@ -116,6 +126,13 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     output_csv_plot.cpp output_summary.cpp)
   target_include_directories(tfem_bench PRIVATE ${SUNDIALS_CVODE_INCLUDE})
   target_link_libraries(tfem_bench PRIVATE ${wp_steppers} nlohmann_json::nlohmann_json Boost::headers ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB})
+  # The host's instruction set for tfem and the peers alike, as `tfem run` compiles its
+  # steppers (the SIMD stages need it to fill more than two lanes).
+  target_compile_options(tfem_bench PRIVATE -march=native -Wno-maybe-uninitialized -Wno-uninitialized)
+  if(TARGET tfem::batch)
+    target_link_libraries(tfem_bench PRIVATE tfem::batch)
+    target_compile_definitions(tfem_bench PRIVATE TFEM_BENCH_SIMD_STAGES=1)
+  endif()
   # `--only scaling` generates models, runs `tfem gen` and compiles bench/scaling_driver.cpp
   # against the runtime at run time, with the flags of the runner cache.
   target_compile_definitions(tfem_bench PRIVATE
@@ -159,4 +176,20 @@ if(TARGET tfem::batch)
   # -Wno-(maybe-)uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd
   # in the rounding intrinsics xsimd's sin reduction uses), a known false positive.
   target_compile_options(bench_batch_throughput PRIVATE -march=native -Wall -Wextra -Wno-maybe-uninitialized -Wno-uninitialized)
+
+  # bench_stage_lanes: one trajectory, the k stage gradients of each sweep in SIMD lanes
+  # (SIMD_STAGES) against the plain header of the same scheme (docs/iterations.md).
+  foreach(case double_pendulum:5 double_pendulum:7 solar_system:4)
+    string(REPLACE ":" ";" parts "${case}")
+    list(GET parts 0 model)
+    list(GET parts 1 k)
+    tfem_add_stepper(lanes_speed_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k}
+                     QUADRATURE gauss:${k} ITERATION fixed-point SIMD_STAGES)
+    tfem_add_stepper(plain_speed_${model}_k${k} MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K ${k}
+                     QUADRATURE gauss:${k} ITERATION fixed-point FORM full)
+    list(APPEND stage_lane_speed_steppers lanes_speed_${model}_k${k} plain_speed_${model}_k${k})
+  endforeach()
+  add_executable(bench_stage_lanes stage_lanes_speed.cpp timing.cpp)
+  target_link_libraries(bench_stage_lanes PRIVATE ${stage_lane_speed_steppers} tfem::batch)
+  target_compile_options(bench_stage_lanes PRIVATE -O3 -march=native -Wall -Wextra -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()

@@ -491,8 +491,10 @@ void header_writer::natural_function(const natural_structure& st, const std::vec
   if (lane_kernels() && what == 1) {
     // SIMD lanes are no Eigen scalars: a diagonal constant M as an array, v_i = p_i / M_ii.
     if (!diagonal || any_dM)
-      throw std::invalid_argument("--batch: a natural system of more than 3 degrees of freedom needs a constant "
-                                  "diagonal mass matrix for the batch stepper");
+      throw std::invalid_argument(o_.batch > 0 ? "--batch: a natural system of more than 3 degrees of freedom needs a "
+                                                 "constant diagonal mass matrix for the batch stepper"
+                                               : "--simd-stages: a natural system of more than 3 degrees of freedom "
+                                                 "needs a constant diagonal mass matrix for the SIMD stages");
     out_ << names.declarations("    ", "z", type) << "    " << type << " Md[ndof];\n" << temps;
     for (std::size_t e = 0; e < exprs.size(); ++e) out_ << "    " << targets[e] << " = " << prog.output_code(handles[e]) << ";\n";
     out_ << "    int fault_ = 0;\n"
