@@ -100,6 +100,13 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
       list(APPEND wp_steppers wp_${model}_k${k}_discrete_gradient)
     endforeach()
   endforeach()
+  if(TARGET tfem::batch)
+    foreach(k 4 5 6)
+      tfem_add_stepper(wp_double_pendulum_k${k}_discrete_gradient_simd MODEL ${PROJECT_SOURCE_DIR}/models/double_pendulum.toml
+                       K ${k} QUADRATURE discrete-gradient ITERATION fixed-point SIMD_STAGES)
+      list(APPEND wp_steppers wp_double_pendulum_k${k}_discrete_gradient_simd)
+    endforeach()
+  endif()
 
   # `exact` needs a separable H = T(p) + V(q): the pendulum only.
   tfem_add_stepper(wp_pendulum_k1_exact MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 1 QUADRATURE exact)

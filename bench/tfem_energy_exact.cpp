@@ -12,6 +12,11 @@
 #include "wp_double_pendulum_k4_discrete_gradient.hpp"
 #include "wp_double_pendulum_k5_discrete_gradient.hpp"
 #include "wp_double_pendulum_k6_discrete_gradient.hpp"
+#if TFEM_BENCH_SIMD_STAGES
+#include "wp_double_pendulum_k4_discrete_gradient_simd.hpp"
+#include "wp_double_pendulum_k5_discrete_gradient_simd.hpp"
+#include "wp_double_pendulum_k6_discrete_gradient_simd.hpp"
+#endif
 #include "wp_pendulum_k1_discrete_gradient.hpp"
 #include "wp_pendulum_k1_exact.hpp"
 #include "wp_pendulum_k2_discrete_gradient.hpp"
@@ -46,6 +51,15 @@ void add_tfem_energy_exact_tasks(const test_case& c, const sweep_options& opt, s
     add_tfem_tasks<g::double_pendulum_k4_discrete_gradient_fixed_point::scheme>(p, c.T, counts(4, 512, r), out);
     add_tfem_tasks<g::double_pendulum_k5_discrete_gradient_fixed_point::scheme>(p, c.T, counts(4, 256, r), out);
     add_tfem_tasks<g::double_pendulum_k6_discrete_gradient_fixed_point::scheme>(p, c.T, counts(4, 256, r), out);
+#if TFEM_BENCH_SIMD_STAGES
+    // The same corrected sweeps with the k stage gradients in SIMD lanes (docs/iterations.md).
+    add_tfem_tasks<g::double_pendulum_k4_discrete_gradient_full_fixed_point_simd_stages::scheme>(p, c.T, counts(4, 512, r), out,
+                                                                                          "SIMD stages");
+    add_tfem_tasks<g::double_pendulum_k5_discrete_gradient_full_fixed_point_simd_stages::scheme>(p, c.T, counts(4, 256, r), out,
+                                                                                          "SIMD stages");
+    add_tfem_tasks<g::double_pendulum_k6_discrete_gradient_full_fixed_point_simd_stages::scheme>(p, c.T, counts(4, 256, r), out,
+                                                                                          "SIMD stages");
+#endif
   }
 }
 

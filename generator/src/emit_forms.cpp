@@ -59,6 +59,11 @@ const char* nodal_mapping =
 void header_writer::stage_members() {
   // --simd-stages: the same forms with the stage gradients from SIMD lanes (stage_lanes.hpp).
   const std::string lanes = o_.simd_stages ? "stage_lanes_" : "stage_";
+  if (o_.simd_stages)
+    out_ << "  // The k stage gradients G[m] = grad H(z_1 + Y_m) side by side in SIMD lanes; every form of\n"
+         << "  // the runtime that needs them (tfem::forms::stage_gradients) takes them from here.\n"
+         << "  static int stage_gradients(const parameters& P, const double* z1, const double* y, double (*G)[n_state]) {\n"
+         << "    return tfem::forms::stage_lanes_gradients<scheme>(P, z1, y, G);\n  }\n\n";
   out_ << "  // Residual in the stage increments y: R_l = Y_l - h sum_m a_lm Jmat grad H(z_1 + Y_m).\n"
        << delegate("residual", "y", "R", lanes + "residual") << "\n"
        << "  // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).\n"

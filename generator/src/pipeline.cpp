@@ -48,10 +48,16 @@ generated_scheme generate(const model& m, int k, const quadrature_spec& q, const
   generated_scheme g;
   g.model = derive(m);
   g.plan = plan_scheme(g.model, k, q, lanes ? form_request::full : form);
-  if (lanes && (!g.plan.stage_unknowns || g.plan.energy_correction ||
+  // The SIMD stages also serve the energy correction of discrete-gradient with k points (its
+  // sweeps evaluate the same k stage gradients); the batch stepper has no correction, and
+  // EQUIP's alpha needs stage Hessians, which have no lane kernels.
+  const bool correction_ok = simd_stages && batch == 0 && g.plan.energy_correction && !g.plan.equip;
+  if (lanes && (!g.plan.stage_unknowns || (g.plan.energy_correction && !correction_ok) ||
                 g.plan.integrals != integral_kind::quadrature_rule || g.plan.rule.nodes.size() != static_cast<std::size_t>(k)))
     throw std::invalid_argument(flag + ": " + needs + " a rule of k nodes without energy correction "
-                                "(gauss:k, midpoint for k = 1; got '" + q.name() + "' with k = " + std::to_string(k) + ")");
+                                "(gauss:k, midpoint for k = 1" +
+                                (simd_stages && batch == 0 ? std::string(", or discrete-gradient with k > 1 and k points") : "") +
+                                "; got '" + q.name() + "' with k = " + std::to_string(k) + ")");
   if (g.plan.energy_correction &&
       (iteration == emitted_iteration::newton || iteration == emitted_iteration::simplified_newton))
     throw std::invalid_argument("--iteration " + iteration_name(iteration) + ": '" + q.name() + "' " +

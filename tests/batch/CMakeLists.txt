@@ -46,6 +46,12 @@ foreach(case double_pendulum:5 pendulum:3 solar_system:2)
                    ITERATION fixed-point FORM full)
   list(APPEND stage_lane_steppers lanes_${model}_k${k} plain_${model}_k${k})
 endforeach()
+# discrete-gradient with k points: the energy correction's sweeps in lanes.
+tfem_add_stepper(lanes_dg_double_pendulum_k3 MODEL ${PROJECT_SOURCE_DIR}/models/double_pendulum.toml K 3
+                 QUADRATURE discrete-gradient ITERATION fixed-point SIMD_STAGES)
+tfem_add_stepper(plain_dg_double_pendulum_k3 MODEL ${PROJECT_SOURCE_DIR}/models/double_pendulum.toml K 3
+                 QUADRATURE discrete-gradient ITERATION fixed-point FORM full)
+list(APPEND stage_lane_steppers lanes_dg_double_pendulum_k3 plain_dg_double_pendulum_k3)
 add_executable(test_stage_lanes test_stage_lanes.cpp)
 target_link_libraries(test_stage_lanes PRIVATE ${stage_lane_steppers} tfem::batch GTest::gtest_main)
 target_compile_options(test_stage_lanes PRIVATE -march=native -Wall -Wextra -Wno-maybe-uninitialized -Wno-uninitialized)

@@ -9,9 +9,12 @@
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
 
+#include "../numerics/energy_run.hpp"
+#include "lanes_dg_double_pendulum_k3.hpp"
 #include "lanes_double_pendulum_k5.hpp"
 #include "lanes_pendulum_k3.hpp"
 #include "lanes_solar_system_k2.hpp"
+#include "plain_dg_double_pendulum_k3.hpp"
 #include "plain_double_pendulum_k5.hpp"
 #include "plain_pendulum_k3.hpp"
 #include "plain_solar_system_k2.hpp"
@@ -81,6 +84,26 @@ TEST(StageLanes, SolarSystemGaussSeidelSweepFollowsThePlainHeader) {
   static_assert(tfem::has_gauss_seidel_map<g::solar_system_k2_gauss_2_full_fixed_point_simd_stages::scheme>::value);
   expect_same_run<g::solar_system_k2_gauss_2_full_fixed_point_simd_stages::scheme, g::solar_system_k2_gauss_2_full_fixed_point::scheme>(
       "outer solar system cG(2) gauss:2", 10.0, 2000, 1e-13);
+}
+
+// discrete-gradient with k points: the energy correction's sweeps take their stage gradients
+// from the lanes too (forms::stage_gradients). The same sweeps and end states as the plain
+// header, and the bound of tests/numerics/test_energy_exact.cpp on the tracked energy,
+// 1e-13 max(1, |H_0|), over 1e4 random steps.
+TEST(StageLanes, DiscreteGradientKeepsTheEnergyInLanes) {
+  namespace g = tfem_generated;
+  using Lanes = g::double_pendulum_k3_discrete_gradient_full_fixed_point_simd_stages::scheme;
+  using Plain = g::double_pendulum_k3_discrete_gradient_full_fixed_point::scheme;
+  static_assert(tfem::forms::has_own_stage_gradients<Lanes>::value && !tfem::forms::has_own_stage_gradients<Plain>::value);
+  expect_same_run<Lanes, Plain>("double pendulum cG(3) discrete-gradient", 0.01, 150, 1e-12);
+  const auto steps = tfem_test::random_steps(10000, 0.002, 0.02, 11);
+  const auto r = tfem_test::run_energy<Lanes>(steps);
+  ASSERT_TRUE(r.ok);
+  const double bound = 1e-13 * std::fmax(1.0, std::fabs(r.H0));
+  std::printf("double pendulum cG(3) discrete-gradient, SIMD stages, %zu random steps: max |H_n - H_0| = %.3g, "
+              "tracked %.3g, rounding floor %.3g (H0 = %.6g)\n", r.steps, r.max_dH, r.max_dH_tracked, r.max_floor, r.H0);
+  EXPECT_LE(r.max_dH_tracked, bound);
+  EXPECT_LE(r.max_dH, bound + r.max_floor);
 }
 
 // A mass matrix that is not positive definite in every stage lane (m00 = 2 M l^2 < 0): the

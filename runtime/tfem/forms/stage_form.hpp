@@ -9,6 +9,8 @@
 // dq/dt = dH/dp, dp/dt = -dH/dq.
 #pragma once
 
+#include <type_traits>
+
 #include "inline.hpp"
 
 namespace tfem::forms {
@@ -17,10 +19,19 @@ namespace tfem::forms {
 template <class S>
 constexpr int hessian_slots = S::n_hessian > 0 ? S::n_hessian : 1;
 
+// Whether the scheme evaluates its k stage gradients itself: headers made with --simd-stages
+// do it in SIMD lanes (stage_lanes.hpp), so every form built on stage_gradients (the energy
+// correction's too) gets the lanes without knowing of xsimd.
+template <class S, class = void>
+struct has_own_stage_gradients : std::false_type {};
+template <class S>
+struct has_own_stage_gradients<S, std::void_t<decltype(&S::stage_gradients)>> : std::true_type {};
+
 // G[m] = grad H(z_1 + Y_m), m = 1..k. Returns the first fault of gradient.
 template <class S>
 TFEM_FORMS_INLINE int stage_gradients(const typename S::parameters& P, const double* z1, const double* y,
                            double (*G)[S::n_state]) {
+  if constexpr (has_own_stage_gradients<S>::value) return S::stage_gradients(P, z1, y, G);
   for (int m = 0; m < S::n_quad; ++m) {
     double zm[S::n_state];
     for (int i = 0; i < S::n_state; ++i) zm[i] = z1[i] + y[m * S::n_state + i];
