@@ -72,6 +72,14 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     tfem_add_stepper(wp_solar_system_k${k}_gauss_${k}_full MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K ${k} QUADRATURE gauss:${k} FORM full)
     list(APPEND wp_steppers wp_solar_system_k${k}_gauss_${k} wp_solar_system_k${k}_gauss_${k}_full)
   endforeach()
+  # ... and the full form's k = 4..6 with SIMD stages (fixed point only).
+  if(TARGET tfem::batch)
+    foreach(k 4 5 6)
+      tfem_add_stepper(wp_solar_system_k${k}_gauss_${k}_simd MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K ${k}
+                       QUADRATURE gauss:${k} ITERATION fixed-point SIMD_STAGES)
+      list(APPEND wp_steppers wp_solar_system_k${k}_gauss_${k}_simd)
+    endforeach()
+  endif()
   # `--only adaptive`: Kepler e = 0.99 (the Gauss steppers above, e set at run time) and the
   # Pleiades problem, with step size control; the energy-exact discrete gradient for both.
   tfem_add_stepper(wp_kepler_k1_discrete_gradient MODEL ${PROJECT_SOURCE_DIR}/models/kepler.toml K 1 QUADRATURE discrete-gradient)
