@@ -392,16 +392,29 @@ class cg_stepper {
           // H(z_end) per sweep, and the p stages' increment also shows whether it has settled:
           // judged on the q stages alone, H drifted to 1.9e-11 over 2e4 random pendulum steps
           // (tests/numerics/test_energy_exact.cpp), against 6.5e-15 on the whole increment.
-          if constexpr (Scheme::n_quad == Scheme::k)
-            return fixed_point_solve<n_unknowns>(x, state_norm, map, q_stage_increment, options_, control);
-          else
+          // With k points an increment below the stages' jitter from the rounding of the
+          // energy defect (slopes.floor, forms::energy_identity_mu) counts as round-off.
+          if constexpr (Scheme::n_quad == Scheme::k) {
+            auto measure = [&](const unknowns_type& u, const unknowns_type& phi, double r) {
+              return forms::corrected_increment<Scheme>(slopes, q_stage_increment(u, phi, r));
+            };
+            return fixed_point_solve<n_unknowns>(x, state_norm, map, measure, options_, control);
+          } else {
             return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+          }
         } else {
           auto map = [&](const unknowns_type& u, unknowns_type& phi) {
             return forms::corrected_stage_fixed_point_map<Scheme>(parameters_, z1.data(), c.data(), H1, u.data(), h,
                                                                   mu_, slopes, phi.data());
           };
-          return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+          if constexpr (Scheme::n_quad == Scheme::k) {
+            auto measure = [&](const unknowns_type&, const unknowns_type&, double r) {
+              return forms::corrected_increment<Scheme>(slopes, r);
+            };
+            return fixed_point_solve<n_unknowns>(x, state_norm, map, measure, options_, control);
+          } else {
+            return fixed_point_solve<n_unknowns>(x, state_norm, map, options_, control);
+          }
         }
       } else if constexpr (has_eliminated_products<Scheme>::value) {
         const forms::eliminated_prepared_map<Scheme> prepared(parameters_, z1.data(), h);

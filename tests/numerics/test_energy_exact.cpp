@@ -225,7 +225,7 @@ sweep_run run_sweeps(double h, int n) {
 // (forms::corrected_stage_gauss_seidel_map) solves the same equations as the Jacobi-style
 // one, so both end on the same state (to the iteration's round-off: the bound 1e-12 of the
 // iterations' tests, tests/numerics/test_iterations.cpp) with the energy kept, in fewer
-// sweeps: measured 0.63 (h = 0.01) and 0.56 (h = 0.05); the bound 0.75 leaves room for another
+// sweeps: measured 0.63 (h = 0.01) and 0.59 (h = 0.05); the bound 0.75 leaves room for another
 // machine's rounding; Jacobi sweeps again would give 1.
 TEST(EnergyExact, GaussSeidelCorrectedSweepSameStateFewerSweeps) {
   static_assert(tfem::has_split_gradient<pendulum2>::value && !tfem::has_split_gradient<jacobi_corrected<pendulum2>>::value);
@@ -248,8 +248,10 @@ TEST(EnergyExact, GaussSeidelCorrectedSweepSameStateFewerSweeps) {
 // The scalar mu follows the energy identity of the stages (forms::energy_identity_mu), so it
 // does not slow the sweeps' contraction: the corrected Gauss-Seidel sweep needs about as many
 // sweeps per step as plain gauss:2 (the same fixed-point form without mu) on the same
-// trajectory. Measured 1.22, 1.04, 1.04 at h = 0.01, 0.05, 0.1 (with a Newton step on H(z_end)
-// per sweep instead, 10.23 against 6.34 sweeps at h = 0.1: 1.61); bound 1.4.
+// trajectory. Measured 0.96, 0.99, 1.00 at h = 0.01, 0.05, 0.1 (before increments below the
+// jitter that mu's rounding gives the stages counted as round-off, stage_slopes::floor: 1.22,
+// 1.04, 1.04; with a Newton step on H(z_end) per sweep instead, 10.23 against 6.34 sweeps at
+// h = 0.1: 1.61); bound 1.2.
 TEST(EnergyExact, CorrectionCostsFewSweepsMoreThanGauss) {
   using gauss2 = tfem_generated::pendulum_k2_gauss_2::scheme;
   for (const double h : {0.01, 0.05, 0.1}) {
@@ -259,7 +261,7 @@ TEST(EnergyExact, CorrectionCostsFewSweepsMoreThanGauss) {
     const double ratio = double(corrected.sweeps) / double(plain.sweeps);
     std::printf("h = %g: sweeps per step, discrete-gradient %.2f, gauss:2 %.2f (ratio %.2f)\n", h,
                 corrected.sweeps / 2000.0, plain.sweeps / 2000.0, ratio);
-    EXPECT_LE(ratio, 1.4) << "h = " << h;
+    EXPECT_LE(ratio, 1.2) << "h = " << h;
   }
 }
 

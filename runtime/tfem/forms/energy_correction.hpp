@@ -24,6 +24,7 @@
 // H(z_end) = H(z_1) holds in the computed values up to the rounding of H and of the last
 // increment: the energy of the stored states does not random-walk with a sum of roundings.
 #pragma once
+#include <cfloat>
 #include <cmath>
 
 #include "inline.hpp"
@@ -85,11 +86,39 @@ TFEM_FORMS_INLINE void corrected_map_finish(const typename S::parameters& P, con
 // of an element to the next: the energy identity below needs the polynomial's derivative at
 // the nodes, and for collocation that is the F of the previous sweep. Not valid before the
 // first sweep of an element (the predictor's stages come from another polynomial).
+//
+// floor: how far the rounding of the energy defect alone moves the stages through mu
+// (energy_identity_mu), the level below which a sweep's increment says nothing more.
+// size: the size of the last sweep's input. updated: whether the last sweep imposed the
+// energy identity (not in an element's first sweep, whose slopes are not yet valid).
+// gp: dH/dp at the p stages the last Gauss-Seidel sweep returned (gp_valid), which are the
+// next sweep's p stages (the fixed point passes Phi on unchanged): k evaluations of dH/dp
+// fewer per sweep, the same values.
+// Deferring mu's update until the stages settle (a sweep's change below 1e-6 of their size)
+// was measured and dropped: `EnergyExact.DISABLED_CostPerStepAgainstGauss` gave 1.79x gauss:2
+// per step on the pendulum against 1.66-1.71x updating in every sweep, and 1.39x / 1.22x against
+// 1.41-1.45x / 1.28-1.29x on the double pendulum (k = 2, 3).
 template <class S>
 struct stage_slopes {
   double F[S::n_unknowns];
   bool valid = false;
+  double floor = 0.0;
+  double size = 0.0;
+  bool updated = false;
+  double gp[S::n_quad][S::ndof];
+  bool gp_valid = false;
 };
+
+// What the fixed point compares with its round-off floor for a sweep of the corrected map
+// with k points, from the increment inc it measured: 0 below the stages' jitter from the
+// rounding of the energy defect (slopes.floor), and no less than 64 eps |y| after a sweep
+// that left mu as it was (an element's first sweep: the energy condition was not imposed in
+// it, so it is not accepted).
+template <class S>
+TFEM_FORMS_INLINE double corrected_increment(const stage_slopes<S>& slopes, double inc) {
+  if (!slopes.updated) return inc > 64.0 * DBL_EPSILON * slopes.size ? inc : 64.0 * DBL_EPSILON * slopes.size;
+  return inc <= slopes.floor ? 0.0 : inc;
+}
 
 // With k Gauss points (collocation), mu from the energy identity of the polynomial u through
 // the current stages Y = h a F (F the previous sweep's slopes): exactly,
@@ -109,7 +138,7 @@ struct stage_slopes {
 template <class S>
 TFEM_FORMS_INLINE void energy_identity_mu(const typename S::parameters& P, const double* z1, const double* c,
                                           double H1, const double* y, double h, const double (*G)[S::n_state],
-                                          const stage_slopes<S>& slopes, double& mu) {
+                                          stage_slopes<S>& slopes, double& mu) {
   static_assert(S::n_quad == S::k, "the identity needs the stages of collocation (k Gauss points)");
   if (!slopes.valid) return;
   constexpr int ns = S::n_state;
@@ -129,6 +158,27 @@ TFEM_FORMS_INLINE void energy_identity_mu(const typename S::parameters& P, const
   }
   const double delta = S::hamiltonian(P, z_end) - H1 - h * work;
   if (std::isfinite(delta) && norm > 0.0) mu = delta / (h * norm);
+  // The rounding of delta, e ~ 4 eps (|H_1| + sum_i |z_end,i| |dH/dz_i|) (H's rounding at
+  // z_end; the last stage's gradient stands for the one at z_end), makes mu jitter by
+  // e / (h norm) from sweep to sweep, and that moves the stages Y_l = h sum_m a_lm F_m by up
+  // to e (max_l sum_m |a_lm|) max |G| / norm even once they have converged. A sweep whose
+  // increment is below that has reached round-off: without this, the stages kept moving by
+  // ~1e-17 on Kepler (h = 0.01, |Y| ~ 0.02, so just above 4 eps |Y|) and the iteration took
+  // one more sweep per step than gauss:2 to notice (4.45 against 3.39 sweeps).
+  double scale = std::fabs(H1), gmax = 0.0;
+  for (int i = 0; i < ns; ++i) scale += std::fabs(z_end[i] * G[S::n_quad - 1][i]);
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < ns; ++i) gmax = std::fabs(G[l][i]) > gmax ? std::fabs(G[l][i]) : gmax;
+  constexpr double a_norm = [] {
+    double m = 0.0;
+    for (int l = 0; l < S::n_quad; ++l) {
+      double r = 0.0;
+      for (int j = 0; j < S::n_quad; ++j) r += S::a[l][j] < 0 ? -S::a[l][j] : S::a[l][j];
+      m = r > m ? r : m;
+    }
+    return m;
+  }();
+  slopes.floor = norm > 0.0 ? 4.0 * DBL_EPSILON * scale * a_norm * gmax / norm : 0.0;
 }
 
 // One sweep: the gradients at y, one Newton step on f(mu) = 0 from the given mu, and
@@ -142,6 +192,7 @@ TFEM_FORMS_INLINE int corrected_stage_fixed_point_map(const typename S::paramete
   double G[S::n_quad][S::n_state];
   if (const int fault = stage_gradients<S>(P, z1, y, G)) return fault;
   if constexpr (S::n_quad == S::k) {
+    slopes.updated = slopes.valid;
     energy_identity_mu<S>(P, z1, c, H1, y, h, G, slopes, mu);
     // F_l = Jmat G_l - mu G_l, and phi = h a F.
     for (int l = 0; l < S::n_quad; ++l)
@@ -150,12 +201,15 @@ TFEM_FORMS_INLINE int corrected_stage_fixed_point_map(const typename S::paramete
         slopes.F[l * ns + n + i] = -G[l][i] - mu * G[l][n + i];
       }
     slopes.valid = true;
+    double size = 0.0;
     for (int l = 0; l < S::n_quad; ++l)
       for (int i = 0; i < ns; ++i) {
         double s = 0.0;
         for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * slopes.F[m * ns + i];
         phi[l * ns + i] = h * s;
+        size = std::fabs(y[l * ns + i]) > size ? std::fabs(y[l * ns + i]) : size;
       }
+    slopes.size = size;
     return 0;
   } else {
     // More points than k (discrete-gradient:N): the Newton step on H(z_end(mu)) per sweep.
@@ -194,16 +248,23 @@ TFEM_FORMS_INLINE int corrected_stage_gauss_seidel_map(const typename S::paramet
                                                        double& mu, stage_slopes<S>& slopes, double* phi) {
   constexpr int n = S::ndof, ns = S::n_state, nu = S::n_unknowns, nq = S::n_quad;
   double gq[nq][n], gp[nq][n];
-  for (int m = 0; m < nq; ++m) {
-    double zm[ns];
-    for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
-    if (const int fault = S::gradient_q(P, zm, gq[m])) return fault;
-    if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
-  }
   if constexpr (nq == S::k) {
+    // dH/dp at the current p stages: the last sweep's (stage_slopes::gp), else evaluated.
+    for (int m = 0; m < nq; ++m) {
+      double zm[ns];
+      for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
+      if (const int fault = S::gradient_q(P, zm, gq[m])) return fault;
+      if (slopes.gp_valid) {
+        for (int i = 0; i < n; ++i) gp[m][i] = slopes.gp[m][i];
+      } else if (const int fault = S::gradient_p(P, zm, gp[m])) {
+        return fault;
+      }
+    }
+    slopes.gp_valid = false;
     double G[nq][ns];
     for (int m = 0; m < nq; ++m)
       for (int i = 0; i < n; ++i) G[m][i] = gq[m][i], G[m][n + i] = gp[m][i];
+    slopes.updated = slopes.valid;
     energy_identity_mu<S>(P, z1, c, H1, y, h, G, slopes, mu);
     // The p stages' slopes F_p = -dH/dq(Q) - mu dH/dp(P), then the q stages' from the new p
     // stages P' = p_1 + h a F_p: F_q = dH/dp(P') - mu dH/dq(Q).
@@ -218,18 +279,28 @@ TFEM_FORMS_INLINE int corrected_stage_gauss_seidel_map(const typename S::paramet
     for (int m = 0; m < nq; ++m) {
       double zm[ns];
       for (int i = 0; i < n; ++i) zm[n + i] = z1[n + i] + phi[m * ns + n + i];
-      if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
-      for (int i = 0; i < n; ++i) slopes.F[m * ns + i] = gp[m][i] - mu * gq[m][i];
+      if (const int fault = S::gradient_p(P, zm, slopes.gp[m])) return fault;
+      for (int i = 0; i < n; ++i) slopes.F[m * ns + i] = slopes.gp[m][i] - mu * gq[m][i];
     }
+    slopes.gp_valid = true;
     slopes.valid = true;
+    double size = 0.0;
     for (int l = 0; l < nq; ++l)
       for (int i = 0; i < n; ++i) {
         double s = 0.0;
         for (int m = 0; m < nq; ++m) s += S::a[l][m] * slopes.F[m * ns + i];
         phi[l * ns + i] = h * s;
       }
+    for (int j = 0; j < nu; ++j) size = std::fabs(y[j]) > size ? std::fabs(y[j]) : size;
+    slopes.size = size;
     return 0;
   } else {
+    for (int m = 0; m < nq; ++m) {
+      double zm[ns];
+      for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
+      if (const int fault = S::gradient_q(P, zm, gq[m])) return fault;
+      if (const int fault = S::gradient_p(P, zm, gp[m])) return fault;
+    }
     // More points than k (discrete-gradient:N): the Newton step on H(z_end(mu)) per sweep.
     double phi0[nu], psi[nu];
     for (int l = 0; l < nq; ++l)
