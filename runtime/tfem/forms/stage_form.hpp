@@ -96,18 +96,6 @@ TFEM_FORMS_INLINE int stage_fixed_point_map(const typename S::parameters& P, con
   return 0;
 }
 
-// phi[l * n_state + offset + i] = factor sum_m a_lm g[m][i], i < ndof: one half (q or p) of
-// the stages from k slopes, as the Gauss-Seidel sweeps below assemble them.
-template <class S, int width>
-TFEM_FORMS_INLINE void stage_half_from_slopes(double factor, const double (*g)[width], int offset, double* phi) {
-  for (int l = 0; l < S::n_quad; ++l)
-    for (int i = 0; i < S::ndof; ++i) {
-      double s = 0.0;
-      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
-      phi[l * S::n_state + offset + i] = factor * s;
-    }
-}
-
 // Phi swept Gauss-Seidel style, for H = T(p) + V(q) (the scheme's gradient_q reads only q,
 // gradient_p only p): first the p stages from the current q stages,
 //   Phi_p,l = -h sum_m a_lm dH/dq(q_1 + Yq_m),
@@ -130,13 +118,23 @@ TFEM_FORMS_INLINE int stage_gauss_seidel_map(const typename S::parameters& P, co
     for (int i = 0; i < n; ++i) zm[i] = z1[i] + y[m * ns + i];
     if (const int fault = S::gradient_q(P, zm, g[m])) return fault;
   }
-  stage_half_from_slopes<S>(-h, g, n, phi);
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
+      phi[l * ns + n + i] = -h * s;
+    }
   for (int m = 0; m < S::n_quad; ++m) {
     double zm[ns];
     for (int i = 0; i < n; ++i) zm[n + i] = z1[n + i] + phi[m * ns + n + i];
     if (const int fault = S::gradient_p(P, zm, g[m])) return fault;
   }
-  stage_half_from_slopes<S>(h, g, 0, phi);
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
+      phi[l * ns + i] = h * s;
+    }
   return 0;
 }
 
@@ -161,7 +159,12 @@ TFEM_FORMS_INLINE int stage_mass_gauss_seidel_map(const typename S::parameters& 
     for (int i = 0; i < ns; ++i) zm[i] = z1[i] + y[m * ns + i];
     if (const int fault = S::gradient_inverse_mass(P, zm, g[m], mi[m])) return fault;
   }
-  stage_half_from_slopes<S>(-h, g, n, phi);
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * g[m][i];
+      phi[l * ns + n + i] = -h * s;
+    }
   double v[S::n_quad][n];
   for (int m = 0; m < S::n_quad; ++m)
     for (int r = 0; r < n; ++r) {
@@ -169,7 +172,12 @@ TFEM_FORMS_INLINE int stage_mass_gauss_seidel_map(const typename S::parameters& 
       for (int c = 0; c < n; ++c) s += mi[m][r * n + c] * (z1[n + c] + phi[m * ns + n + c]);
       v[m][r] = s;
     }
-  stage_half_from_slopes<S>(h, v, 0, phi);
+  for (int l = 0; l < S::n_quad; ++l)
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int m = 0; m < S::n_quad; ++m) s += S::a[l][m] * v[m][i];
+      phi[l * ns + i] = h * s;
+    }
   return 0;
 }
 
