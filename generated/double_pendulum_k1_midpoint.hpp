@@ -136,43 +136,6 @@ struct scheme {
     return 0;
   }
 
-  // grad H at z as gradient() computes it, and M(q)^-1 (mi, row-major ndof x ndof) from the
-  // same subexpressions: the sweep of tfem::forms::stage_mass_gauss_seidel_map applies it to
-  // the new p stages. Returns 1 if M(q) is not positive definite.
-  template <class T = double>
-  static int gradient_inverse_mass([[maybe_unused]] const parameters& P, const T* z, T* g, T* mi) {
-    const T q1 = z[0];
-    const T q2 = z[1];
-    const T t_0 = P.l * P.l;
-    const T t_1 = P.M * t_0;
-    const T t_2 = q1 - q2;
-    const T m00_ = 2.0 * t_1;
-    const T m01_ = P.M * t_0 * std::cos(t_2);
-    const T m11_ = t_1;
-    const T dV0_ = 2.0 * (P.M * P.g * P.l * std::sin(q1));
-    const T dV1_ = P.M * P.g * P.l * std::sin(q2);
-    const T dM0_01_ = -(P.M * t_0 * std::sin(t_2));
-    const T det_ = m00_ * m11_ - m01_ * m01_;
-    if (!(m00_ > 0 && det_ > 0)) return 1;
-    const T r_ = 1 / det_;
-    const T i00_ = m11_ * r_, i01_ = -m01_ * r_, i11_ = m00_ * r_;
-    const T v0_ = i00_ * z[2] + i01_ * z[3];
-    const T v1_ = i01_ * z[2] + i11_ * z[3];
-    const T dMv0_0_ = dM0_01_ * v1_;
-    const T dMv0_1_ = dM0_01_ * v0_;
-    const T dMv1_0_ = -dMv0_0_;
-    const T dMv1_1_ = -dMv0_1_;
-    g[0] = dV0_ - 0.5 * (v0_ * dMv0_0_ + v1_ * dMv0_1_);
-    g[1] = dV1_ - 0.5 * (v0_ * dMv1_0_ + v1_ * dMv1_1_);
-    g[2] = v0_;
-    g[3] = v1_;
-    mi[0] = i00_;
-    mi[1] = i01_;
-    mi[2] = i01_;
-    mi[3] = i11_;
-    return 0;
-  }
-
   // grad H and the Hessian entries of hessian_pattern: with w_j = M^-1 (dM/dq_j v),
   // H_pp = M^-1, H_qp[i][j] = -(w_i)_j, H_qq[i][j] = d2V_ij - 1/2 v' d2M_ij v + (dM_i v) . w_j.
   // Returns 1 if M(q) is not positive definite.
@@ -259,13 +222,6 @@ struct scheme {
   // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).
   static int fixed_point_map(const parameters& P, const double* z1, const double* y, double h, double* phi) {
     return tfem::forms::stage_fixed_point_map<scheme>(P, z1, y, h, phi);
-  }
-
-  // The same fixed point swept Gauss-Seidel style for dH/dp = M(q)^-1 p: the p stages from
-  // dH/dq at the current stages, then the q stages from M(q)^-1 of those stages applied to
-  // the new p stages.
-  static int mass_gauss_seidel_map(const parameters& P, const double* z1, const double* y, double h, double* phi) {
-    return tfem::forms::stage_mass_gauss_seidel_map<scheme>(P, z1, y, h, phi);
   }
 
   // Residual and its exact tangent (column-major): blocks delta_lm Id - h a_lm Jmat Hess H(z_1 + Y_m),

@@ -175,8 +175,11 @@ bool header_writer::gauss_seidel() const { return split_gradient() && !plan_.ene
 // sweep) nor with lane kernels: tfem::batch_stepper sweeps Jacobi style, and with the stages in
 // SIMD lanes the extra outputs and products cost more than the sweeps saved (double pendulum
 // cG(5), h = 1.5/48: 6.06 against 7.54 sweeps per step, but 26.2 against 21.9 us per run).
+// Not for k = 1 either: with one stage the sweep is a chain of dependent kernels, and the
+// double pendulum's midpoint step took 1.13-1.22x the Jacobi sweep's time (bench_step
+// 476 -> 566 ns) for 9% fewer instructions; k = 2, 3 measured 0.93-1.0x.
 bool header_writer::mass_gauss_seidel() const {
-  return plan_.stage_unknowns && !eliminated() && m_.natural() && n_ <= 3 && !split_gradient() &&
+  return plan_.k >= 2 && plan_.stage_unknowns && !eliminated() && m_.natural() && n_ <= 3 && !split_gradient() &&
          !plan_.energy_correction && !lane_kernels() && o_.iteration != emitted_iteration::newton;
 }
 
