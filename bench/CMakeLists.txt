@@ -127,6 +127,10 @@ if(Boost_FOUND AND SUNDIALS_CVODE_INCLUDE AND SUNDIALS_CVODE_LIB AND SUNDIALS_NV
     tfem_add_stepper(wp_${model}_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/${model}.toml K 2 QUADRATURE gauss:2)
     list(APPEND wp_steppers wp_${model}_k2_gauss_2)
   endforeach()
+  # The Hamiltonian pendulum eliminated on request (H = p^2/(2 m l^2) + V(q): M = m l^2), the
+  # q-only form the hand-written stepper runs.
+  tfem_add_stepper(wp_pendulum_k2_gauss_2_eliminated MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 2 QUADRATURE gauss:2 FORM eliminated)
+  list(APPEND wp_steppers wp_pendulum_k2_gauss_2_eliminated)
   # The solar system also in the full form (stage increments of (q, p)), whose residual is
   # already in fixed-point form.
   tfem_add_stepper(wp_solar_system_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K 2 QUADRATURE gauss:2 FORM full)

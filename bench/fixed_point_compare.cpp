@@ -14,6 +14,7 @@
 #include "iterations.hpp"
 #include "timing.hpp"
 #include "wp_pendulum_k2_gauss_2.hpp"
+#include "wp_pendulum_k2_gauss_2_eliminated.hpp"
 #include "wp_pendulum_natural_k2_gauss_2.hpp"
 #include "wp_solar_system_k2_gauss_2.hpp"
 #include "wp_solar_system_k2_gauss_2_full.hpp"
@@ -141,7 +142,9 @@ void write_markdown(const std::vector<fixed_point_row>& rows, const sweep_option
         "generated fixed point sweeps the stages of (q, p) Gauss-Seidel style, the p stages from the\n"
         "q stages, then the q stages from the new p stages); `pendulum_natural` the same H as a\n"
         "natural system (models/pendulum_natural.toml: the generated stepper eliminates the momenta,\n"
-        "as the hand-written one does; its map is prepared once per step); `solar_system`\n"
+        "as the hand-written one does; its map is prepared once per step); `pendulum --form eliminated`\n"
+        "models/pendulum.toml eliminated on request (the generator recognises H = 1/2 p' K p + V(q)\n"
+        "with K constant as a natural system, M = K^-1); `solar_system`\n"
         "models/solar_system.toml (18 coordinates), generated in the eliminated form (the default)\n"
         "and with `--form full` (a natural system: Jacobi-style sweeps of (q, p)).\n"
         "ratio = generated / hand-written ns per step; per sweep = the same per fixed-point sweep.\n"
@@ -170,6 +173,7 @@ void write_markdown(const std::vector<fixed_point_row>& rows, const sweep_option
 std::vector<fixed_point_row> compare_fixed_point(const sweep_options& opt, const std::string& dir) {
   using pendulum_full = tfem_generated::pendulum_k2_gauss_2::scheme;
   using pendulum_eliminated = tfem_generated::pendulum_natural_k2_gauss_2::scheme;
+  using pendulum_hamiltonian_eliminated = tfem_generated::pendulum_k2_gauss_2_eliminated::scheme;
   using solar = tfem_generated::solar_system_k2_gauss_2::scheme;
   using solar_full = tfem_generated::solar_system_k2_gauss_2_full::scheme;
   static_assert(solar::ndof == solar_system_q::ndof, "same solar system");
@@ -179,6 +183,7 @@ std::vector<fixed_point_row> compare_fixed_point(const sweep_options& opt, const
   for (const double h : {0.01, 0.1, 0.4}) {
     rows.push_back(compare<pendulum_full, pendulum_q>("pendulum", h, pendulum_steps, opt));
     rows.push_back(compare<pendulum_eliminated, pendulum_q>("pendulum_natural", h, pendulum_steps, opt));
+    rows.push_back(compare<pendulum_hamiltonian_eliminated, pendulum_q>("pendulum --form eliminated", h, pendulum_steps, opt));
   }
   rows.push_back(compare<solar, solar_system_q>("solar_system", 10.0, solar_steps, opt));
   rows.push_back(compare<solar_full, solar_system_q>("solar_system", 10.0, solar_steps, opt));

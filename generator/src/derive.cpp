@@ -267,6 +267,75 @@ void check_mass_matrix_at_start(const model& m, const derived_model& d) {
     }
   }
 }
+
+// H = 1/2 p' K p + V(q) with K constant (it may hold parameters) is a natural system with the
+// constant mass matrix M = K^-1: recognised here so that a Hamiltonian model file gets the
+// q-only (eliminated) form and its fixed point, as a [natural] one does (GNI_IRK2 runs the
+// pendulum this way). Structural checks only (is_zero, has): no expand() of large H. K^-1 is
+// taken symbolically for a diagonal K of any size and a full one with n <= 3 (the size the
+// closed-form inverses elsewhere stop at); otherwise the model stays in the full form.
+void recognise_constant_mass(const model& m, derived_model& d) {
+  const std::size_t n = d.n;
+  auto has_state = [&d](const ex& e) {
+    for (const auto& s : d.q)
+      if (e.has(s)) return true;
+    for (const auto& s : d.p)
+      if (e.has(s)) return true;
+    return false;
+  };
+  bool diagonal = true;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!d.hess[i][n + j].is_zero()) return;  // dH/dp depends on q
+      const ex& K = d.hess[n + i][n + j];
+      if (has_state(K)) return;  // not quadratic in p
+      if (i != j && !K.is_zero()) diagonal = false;
+    }
+  if (!diagonal && n > 3) return;
+  // The eliminated form needs M positive definite (its fixed point and Newton divide by M);
+  // an indefinite K (a negative mass, a Hamiltonian of a rotating frame) stays in the full form.
+  GiNaC::exmap at_model;
+  for (std::size_t i = 0; i < d.params.size(); ++i) at_model[d.params[i]] = GiNaC::numeric(m.parameters[i].value);
+  Eigen::MatrixXd Kd(n, n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const ex v = GiNaC::evalf(d.hess[n + i][n + j].subs(at_model));
+      if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real()) return;
+      Kd(Eigen::Index(i), Eigen::Index(j)) = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+    }
+  if (Kd.llt().info() != Eigen::Success) return;
+  // dH/dp = K p exactly: no term linear in p (its value at p = 0 vanishes).
+  GiNaC::exmap p_zero;
+  for (const auto& s : d.p) p_zero[s] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!d.grad[n + i].subs(p_zero).normal().is_zero()) return;
+  ex_matrix M(n, ex_vector(n, ex(0)));
+  if (diagonal) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (d.hess[n + i][n + i].is_zero()) return;
+      M[i][i] = (1 / d.hess[n + i][n + i]).normal();
+    }
+  } else {
+    GiNaC::matrix K(static_cast<unsigned>(n), static_cast<unsigned>(n));
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) K(i, j) = d.hess[n + i][n + j];
+    GiNaC::matrix Ki;
+    try {
+      Ki = K.inverse();
+    } catch (const std::exception&) {
+      return;  // singular: the full form reports it when it runs
+    }
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) M[i][j] = Ki(i, j).normal();
+  }
+  d.M = M;
+  d.dM.assign(n, ex_matrix(n, ex_vector(n, ex(0))));
+  d.V = d.H.subs(p_zero);
+  d.dV.assign(d.grad.begin(), d.grad.begin() + static_cast<std::ptrdiff_t>(n));
+  d.d2V.clear();
+  for (std::size_t i = 0; i < n; ++i) d.d2V.emplace_back(d.hess[i].begin(), d.hess[i].begin() + static_cast<std::ptrdiff_t>(n));
+  d.constant_mass_from_hamiltonian = true;
+}
 }  // namespace
 
 derived_model derive(const model& m) {
@@ -306,6 +375,7 @@ derived_model derive(const model& m) {
         for (const auto& e : row) reader.check_derived(e, "hamiltonian");
       for (const auto& e : d.grad) reader.check_derived(e, "hamiltonian");
     });
+    recognise_constant_mass(m, d);
   } else {
     const std::string why = "coordinates and parameters: M(q) and V(q) do not depend on the momenta";
     for (std::size_t i = 0; i < d.n; ++i) {

@@ -95,7 +95,8 @@ void header_writer::hamiltonian_functions() {
          << names.declarations("    ", "z", "T") << temps << "    return " << prog.output_code(h) << ";\n  }\n\n";
   }
   const auto& pat = pattern_;
-  if (with_hessian()) pattern_decl(pat);
+  // The eliminated form's Newton reads force_jacobian (eliminated_functions), not the Hessian.
+  if (with_hessian() && !eliminated()) pattern_decl(pat);
   std::vector<std::string> gt;
   for (int i = 0; i < 2 * n_; ++i) gt.push_back("g[" + std::to_string(i) + "]");
   out_ << "  // grad H = (dH/dq, dH/dp) at z. Returns 0 (no fault possible in this form).\n"
@@ -128,7 +129,7 @@ void header_writer::hamiltonian_functions() {
            << simple_function(dp, gp) << "    return 0;\n  }\n\n";
     }
   }
-  if (!with_hessian()) return;  // a fixed-point iteration needs no Hessian
+  if (!with_hessian() || eliminated()) return;  // a fixed-point iteration needs no Hessian
   std::vector<ex> all = m_.grad;
   std::vector<std::string> targets = gt;
   for (std::size_t e = 0; e < pat.size(); ++e) {
@@ -576,7 +577,8 @@ void header_writer::eliminated_functions() {
       mexprs.push_back(m_.M[i][j]);
       mt.push_back("Mc[" + std::to_string(i) + "][" + std::to_string(j) + "]");
     }
-  out_ << "  // The constant mass matrix M ([natural] mass_matrix).\n"
+  out_ << (m_.constant_mass_from_hamiltonian ? "  // The constant mass matrix M = (d2H/dp2)^-1 (H = 1/2 p' M^-1 p + V(q)).\n"
+                                              : "  // The constant mass matrix M ([natural] mass_matrix).\n")
        << "  static void mass_matrix([[maybe_unused]] const parameters& P, double (&Mc)[ndof][ndof]) {\n"
        << simple_function(mexprs, mt) << "  }\n\n";
   if (constant_mass_is_diagonal()) {

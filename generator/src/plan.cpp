@@ -9,6 +9,7 @@ using GiNaC::ex;
 std::string form_name(system_form f) { return f == system_form::full ? "full" : "eliminated"; }
 
 bool constant_mass_matrix(const derived_model& m) {
+  if (m.constant_mass_from_hamiltonian) return true;
   if (!m.natural()) return false;
   for (const auto& dMi : m.dM)
     if (!all_zero(dMi)) return false;
@@ -116,9 +117,18 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
                           p.rule.degree() >= 2 * k - 1 && !p.energy_correction;
   if (form == form_request::eliminated && !eliminable)
     throw std::invalid_argument(
-        "--form eliminated: needs a natural system with a constant mass matrix and a standard rule that integrates "
-        "degree 2k - 1 exactly");
-  p.form = (form == form_request::full || !eliminable) ? system_form::full : system_form::eliminated;
+        "--form eliminated: needs a natural system with a constant mass matrix ([natural] with M free of q, or H = "
+        "1/2 p' K p + V(q) with K constant and positive definite) and a standard rule that integrates degree 2k - 1 "
+        "exactly");
+  // A Hamiltonian model recognised as natural (derive: H = 1/2 p' K p + V(q), K constant) is
+  // eliminated on request only: its fixed point in the eliminated form stopped at a higher
+  // round-off level than in the (q, p) form (Henon-Heiles cG(3) exact, 1e4 steps: max |dH|
+  // 4.6e-13 against Newton's 3.1e-14; Kepler cG(2) gauss:2: angular momentum 2.3e-13 against 5.6e-15
+  // over 1e5 steps), so `auto` keeps the form those models had.
+  const bool automatic_eliminates = !m.constant_mass_from_hamiltonian;
+  p.form = (form == form_request::full || !eliminable || (form == form_request::automatic && !automatic_eliminates))
+               ? system_form::full
+               : system_form::eliminated;
   p.form_forced = form != form_request::automatic;
   // The energy correction lives in the stage form (energy_correction.hpp); with N > k points
   // that form has N stages, a = N^T A^-1 W of rank k (the Runge-Kutta form of HBVM(k, N)).

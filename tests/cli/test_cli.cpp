@@ -148,7 +148,7 @@ TEST(Cli, BadInputGivesOneLineErrorsAndNonZeroExit) {
       {"gen models/double_pendulum.toml --k 1 --quadrature exact -o /dev/null", "does not apply to model 'double_pendulum'"},
       {"gen models/pendulum.toml --k 2 --quadrature discrete-gradient --iteration newton -o /dev/null",
        "fixed-point iteration only"},
-      {"gen models/pendulum.toml --k 1 --quadrature midpoint --form eliminated -o /dev/null", "--form eliminated: needs"},
+      {"gen models/double_pendulum.toml --k 1 --quadrature midpoint --form eliminated -o /dev/null", "--form eliminated: needs"},
   };
   for (const auto& c : cases) {
     const auto r = sh(tfem + " " + c.args);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <complex>
 #include <string>
+#include <string_view>
 #include <tfem/cg_stepper.hpp>
 #include <tfem/integrate.hpp>
 
@@ -36,6 +37,8 @@
 #include "pendulum_k1_trapezoidal.hpp"
 #include "pendulum_k2_gauss_2.hpp"
 #include "pendulum_k3_gauss_3.hpp"
+#include "pendulum_k2_gauss_2_eliminated.hpp"
+#include "kepler_k2_gauss_2_eliminated.hpp"
 #ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
 #include "solar_system_k2_gauss_2.hpp"
 #include "solar_system_k2_gauss_2_full.hpp"
@@ -89,6 +92,30 @@ void expect_same_answer(const char* name, double h, std::size_t n, double tolera
   }
 }
 
+// The eliminated form of a Hamiltonian model (derive recognises H = 1/2 p' K p + V(q) with K
+// constant as a natural system, M = K^-1) is the same scheme as its (q, p) form: the same end
+// state to round-off (1e-12 relative, as the iterations' agreement).
+template <class Eliminated, class Full>
+void expect_same_scheme(const char* name, double h, std::size_t n) {
+  static_assert(std::string_view(Eliminated::form) == "eliminated" && std::string_view(Full::form) != "eliminated");
+  for (const iteration_kind kind : {iteration_kind::newton, iteration_kind::fixed_point}) {
+    const auto e = run<Eliminated>(kind, h, n);
+    const auto f = run<Full>(kind, h, n);
+    ASSERT_TRUE(e.result.ok() && f.result.ok()) << name;
+    const double diff = (e.z - f.z).template lpNorm<Eigen::Infinity>() / f.z.template lpNorm<Eigen::Infinity>();
+    EXPECT_LE(diff, 1e-12) << name << " " << tfem::to_string(kind);
+    std::printf("%-36s %-12s eliminated against (q, p) form: rel. difference %.2e\n", name, tfem::to_string(kind),
+                diff);
+  }
+}
+
+TEST(Iterations, EliminatedHamiltonianModelIsTheSameScheme) {
+  expect_same_scheme<tfem_generated::pendulum_k2_gauss_2_eliminated::scheme, tfem_generated::pendulum_k2_gauss_2::scheme>(
+      "pendulum cG(2) gauss:2", 0.05, 400);
+  expect_same_scheme<tfem_generated::kepler_k2_gauss_2_eliminated::scheme, tfem_generated::kepler_k2_gauss_2::scheme>(
+      "Kepler e = 0.6 cG(2) gauss:2", 0.01, 700);
+}
+
 TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
   namespace g = tfem_generated;
 #ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
@@ -109,6 +136,9 @@ TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
   expect_same_answer<g::double_pendulum_k1_discrete_gradient::scheme>("double pendulum (47)", 0.01, 300);
 #ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
   expect_same_answer<g::kepler_k2_gauss_2::scheme>("Kepler e = 0.6 cG(2) gauss:2", 0.01, 700);
+  // --form eliminated on a Hamiltonian model (M = (d2H/dp2)^-1): the same root as Newton.
+  expect_same_answer<g::kepler_k2_gauss_2_eliminated::scheme>("Kepler e = 0.6 cG(2) gauss:2 eliminated", 0.01, 700);
+  expect_same_answer<g::pendulum_k2_gauss_2_eliminated::scheme>("pendulum cG(2) gauss:2 eliminated", 0.05, 400);
   expect_same_answer<g::kepler_k1_discrete_gradient::scheme>("Kepler e = 0.6 (47)", 0.01, 700);
   expect_same_answer<g::henon_heiles_k1_exact::scheme>("Henon-Heiles cG(1) exact", 0.1, 300);
 #endif

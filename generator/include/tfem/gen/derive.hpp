@@ -24,7 +24,9 @@ struct derived_model {
   ex_vector grad;
   ex_matrix hess;
 
-  // Natural form: H = 1/2 p' M(q)^-1 p + V(q).
+  // Natural form: H = 1/2 p' M(q)^-1 p + V(q). Also filled for a Hamiltonian model whose H is
+  // 1/2 p' K p + V(q) with a constant K (constant_mass_from_hamiltonian: M = K^-1, dM = 0),
+  // which then has the eliminated form; its kernels stay those of the Hamiltonian form.
   ex_matrix M;                 // n x n
   std::vector<ex_matrix> dM;   // dM[i] = dM/dq_i
   std::vector<std::vector<ex_matrix>> d2M;  // d2M[i][j] = d2M/dq_i dq_j
@@ -51,6 +53,7 @@ struct derived_model {
   bool has_difference() const { return difference_missing.empty(); }
 
   bool natural() const { return source.form == dynamics_form::natural; }
+  bool constant_mass_from_hamiltonian = false;
 };
 
 // Throws input_error naming the file, the key and the reason (unknown names,

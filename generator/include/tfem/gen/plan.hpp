@@ -50,7 +50,8 @@ struct scheme_plan {
 // Polynomial degree of H in (q, p), or -1 if H is not a polynomial in them.
 int polynomial_degree(const derived_model& m);
 
-// True for a natural system whose mass matrix does not depend on q.
+// True for a natural system whose mass matrix does not depend on q, and for a Hamiltonian
+// H = 1/2 p' K p + V(q) with K constant (derive: M = K^-1).
 bool constant_mass_matrix(const derived_model& m);
 
 // Throws std::invalid_argument (naming the option and why) when the request
