@@ -185,6 +185,11 @@ std::vector<fixed_point_row> compare_fixed_point(const sweep_options& opt, const
     rows.push_back(compare<pendulum_eliminated, pendulum_q>("pendulum_natural", h, pendulum_steps, opt));
     rows.push_back(compare<pendulum_hamiltonian_eliminated, pendulum_q>("pendulum --form eliminated", h, pendulum_steps, opt));
   }
+  // At equal sweeps: the hand-written leg with the runtime's stopping rule.
+  for (const double h : {0.01, 0.1, 0.4}) {
+    rows.push_back(compare<pendulum_full, pendulum_q>("pendulum", h, pendulum_steps, opt, true));
+    rows.push_back(compare<pendulum_hamiltonian_eliminated, pendulum_q>("pendulum --form eliminated", h, pendulum_steps, opt, true));
+  }
   rows.push_back(compare<solar, solar_system_q>("solar_system", 10.0, solar_steps, opt));
   rows.push_back(compare<solar_full, solar_system_q>("solar_system", 10.0, solar_steps, opt));
   // The same at equal sweeps: the hand-written leg with the runtime's stopping rule.

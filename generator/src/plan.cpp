@@ -123,7 +123,7 @@ scheme_plan plan_scheme(const derived_model& m, int k, const quadrature_spec& q,
   // A Hamiltonian model recognised as natural (derive: H = 1/2 p' K p + V(q), K constant) is
   // eliminated on request only: its fixed point in the eliminated form stopped at a higher
   // round-off level than in the (q, p) form (Henon-Heiles cG(3) exact, 1e4 steps: max |dH|
-  // 4.6e-13 against Newton's 3.1e-14; Kepler cG(2) gauss:2: angular momentum 2.3e-13 against 5.6e-15
+  // 4.6e-13 against 5.7e-16; Kepler cG(2) gauss:2: angular momentum 2.3e-13 against 5.6e-15
   // over 1e5 steps), so `auto` keeps the form those models had.
   const bool automatic_eliminates = !m.constant_mass_from_hamiltonian;
   p.form = (form == form_request::full || !eliminable || (form == form_request::automatic && !automatic_eliminates))

@@ -2,6 +2,8 @@
 // errors that name the file, the key and the reason.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <tfem/gen/derive.hpp>
 #include <tfem/gen/model.hpp>
 #include <tfem/gen/pipeline.hpp>
@@ -56,6 +58,52 @@ TEST(Model, GoodModelDerives) {
   ASSERT_EQ(d.grad.size(), 2u);
   EXPECT_TRUE(d.hess[0][1].is_zero());
   EXPECT_FALSE(d.hess[1][1].is_zero());
+}
+
+// H = 1/2 p' K p + V(q) with K constant is recognised as the natural system with M = K^-1
+// (exactly, as a GiNaC expression), which --form eliminated needs; H with a p-q coupling, a
+// q-dependent K, a term linear in p or an indefinite K is not.
+TEST(Model, ConstantKineticEnergyIsRecognisedAsANaturalSystem) {
+  const auto d = tfem::gen::derive(tfem::gen::read_model_string(good, "good.toml"));
+  ASSERT_TRUE(d.constant_mass_from_hamiltonian);
+  auto text_of = [](const GiNaC::ex& e) {
+    std::ostringstream out;
+    out << e;
+    return out.str();
+  };
+  EXPECT_EQ(text_of(d.M[0][0]), "m");  // M = (1/m)^-1
+  // V = H(q, 0) = k q^2 / 2 (GiNaC's order of the factors varies).
+  const std::string V = text_of(d.V);
+  EXPECT_EQ(V.find('p'), std::string::npos) << V;
+  EXPECT_TRUE(V.find("q^2") != std::string::npos && V.find('k') != std::string::npos && V.find("1/2") != std::string::npos)
+      << V;
+  const auto two = tfem::gen::derive(tfem::gen::read_model_file(std::string(TFEM_SOURCE_DIR) + "/models/kepler.toml"));
+  ASSERT_TRUE(two.constant_mass_from_hamiltonian);
+  EXPECT_EQ(text_of(two.M[0][0]) + " " + text_of(two.M[0][1]) + " " + text_of(two.M[1][1]), "1 0 1");
+  // A full K with n = 2: H = (p1^2 + p1 p2 + p2^2)/2, K = [[1, 1/2], [1/2, 1]], M = K^-1.
+  const auto full = tfem::gen::derive(tfem::gen::read_model_string(
+      R"(
+name = "coupled"
+hamiltonian = "(p1^2 + p1*p2 + p2^2)/2 + q1^2 + q2^2"
+[coordinates]
+q = ["q1", "q2"]
+p = ["p1", "p2"]
+[initial]
+q = ["1", "0"]
+p = ["0", "0"]
+)",
+      "coupled.toml"));
+  ASSERT_TRUE(full.constant_mass_from_hamiltonian);
+  EXPECT_EQ(text_of(full.M[0][0]), "4/3");
+  EXPECT_EQ(text_of(full.M[0][1]), "-2/3");
+  EXPECT_EQ(text_of(full.M[1][1]), "4/3");
+  for (const char* h : {"p^2/(2*m) + q*p + k*q^2/2", "p^2*(1 + q^2)/(2*m) + k*q^2/2", "p^2/(2*m) + p + k*q^2/2",
+                        "-p^2/(2*m) + k*q^2/2", "p^4/(2*m) + k*q^2/2"}) {
+    std::string text = good;
+    text.replace(text.find("p^2/(2*m) + k*q^2/2"), std::string("p^2/(2*m) + k*q^2/2").size(), h);
+    EXPECT_FALSE(tfem::gen::derive(tfem::gen::read_model_string(text, "other.toml")).constant_mass_from_hamiltonian)
+        << h;
+  }
 }
 
 TEST(Model, BadInputNamesFileKeyAndReason) {

@@ -7,6 +7,7 @@ tfem_add_stepper(fpu_k2_gauss_2_full MODEL ${PROJECT_SOURCE_DIR}/models/fpu.toml
 # Hamiltonian models with H = 1/2 p' K p + V(q), K constant, eliminated on request (the
 # generator recognises them as natural systems with M = K^-1).
 tfem_add_stepper(pendulum_k2_gauss_2_eliminated MODEL ${PROJECT_SOURCE_DIR}/models/pendulum.toml K 2 QUADRATURE gauss:2 FORM eliminated)
+tfem_add_stepper(henon_heiles_k3_exact_eliminated MODEL ${PROJECT_SOURCE_DIR}/models/henon_heiles.toml K 3 QUADRATURE exact FORM eliminated)
 tfem_add_stepper(kepler_k2_gauss_2_eliminated MODEL ${PROJECT_SOURCE_DIR}/models/kepler.toml K 2 QUADRATURE gauss:2 FORM eliminated)
 # The outer solar system, for the iterations' agreement on an N-body problem.
 tfem_add_stepper(solar_system_k2_gauss_2 MODEL ${PROJECT_SOURCE_DIR}/models/solar_system.toml K 2 QUADRATURE gauss:2)
@@ -81,7 +82,7 @@ if(TFEM_ITERATION_TEST_FEW_SCHEMES)
   set_property(SOURCE test_iterations.cpp APPEND PROPERTY COMPILE_DEFINITIONS TFEM_ITERATION_TEST_FEW_SCHEMES)
 endif()
 target_link_libraries(test_numerics PRIVATE tfem_runtime pendulum_k1_gauss_2 pendulum_k2_gauss_2_eliminated
-                      kepler_k2_gauss_2_eliminated fpu_k2_gauss_2_full solar_system_k2_gauss_2
+                      kepler_k2_gauss_2_eliminated henon_heiles_k3_exact_eliminated fpu_k2_gauss_2_full solar_system_k2_gauss_2
                       solar_system_k2_gauss_2_full
                       quadruple_pendulum_k1_discrete_gradient quadruple_pendulum_k1_gauss_1
                       quadruple_pendulum_k2_gauss_2 quadruple_pendulum_k3_gauss_3 pleiades_k4_gauss_4

@@ -39,6 +39,7 @@
 #include "pendulum_k3_gauss_3.hpp"
 #include "pendulum_k2_gauss_2_eliminated.hpp"
 #include "kepler_k2_gauss_2_eliminated.hpp"
+#include "henon_heiles_k3_exact_eliminated.hpp"
 #ifndef TFEM_ITERATION_TEST_FEW_SCHEMES
 #include "solar_system_k2_gauss_2.hpp"
 #include "solar_system_k2_gauss_2_full.hpp"
@@ -114,6 +115,51 @@ TEST(Iterations, EliminatedHamiltonianModelIsTheSameScheme) {
       "pendulum cG(2) gauss:2", 0.05, 400);
   expect_same_scheme<tfem_generated::kepler_k2_gauss_2_eliminated::scheme, tfem_generated::kepler_k2_gauss_2::scheme>(
       "Kepler e = 0.6 cG(2) gauss:2", 0.01, 700);
+}
+
+// Why `auto` keeps the (q, p) form for these models: with the fixed point, the eliminated
+// form's energy of Henon-Heiles cG(3) exact (polynomial H, conserved exactly by the scheme)
+// stays at a higher round-off level. Measured, 1e4 steps of h = 0.1: max |H_n - H_0| =
+// 4.6e-13 eliminated against 5.7e-16 in the (q, p) form (printed). Asserted: the (q, p) form
+// keeps the energy-exact bound 1e-13, and the eliminated one stays within 1e-11 (a lost
+// conservation would be O(h^6) ~ 1e-6).
+TEST(Iterations, EliminatedHamiltonianModelRoundOff) {
+  const auto e = run<tfem_generated::henon_heiles_k3_exact_eliminated::scheme>(iteration_kind::fixed_point, 0.1, 10000);
+  const auto f = run<tfem_generated::henon_heiles_k3_exact::scheme>(iteration_kind::fixed_point, 0.1, 10000);
+  ASSERT_TRUE(e.result.ok() && f.result.ok());
+  std::printf("Henon-Heiles cG(3) exact, fixed point, 1e4 steps of h = 0.1: max |H_n - H_0| = %.2e eliminated, %.2e "
+              "(q, p) form\n",
+              e.max_dH, f.max_dH);
+  EXPECT_LE(f.max_dH, 1e-13 * std::fmax(1.0, std::fabs(f.H0)));
+  EXPECT_LE(e.max_dH, 1e-11 * std::fmax(1.0, std::fabs(e.H0)));
+}
+
+// The same for a quadratic invariant: Kepler e = 0.6, cG(2) gauss:2, fixed point, 1e5 steps
+// of h = 0.02, max |L_n - L_0| / |L_0| of L = q1 p2 - q2 p1. Measured 2.3e-13 eliminated
+// against 5.6e-15 in the (q, p) form (printed); asserted: 1e-13 and 1e-11 as above.
+TEST(Iterations, EliminatedHamiltonianModelAngularMomentum) {
+  auto drift = [](auto stepper, double& out) {
+    using S = typename decltype(stepper)::scheme_type;
+    typename decltype(stepper)::state_type z;
+    S::initial_state(stepper.parameters(), z.data());
+    const double L0 = z[0] * z[3] - z[1] * z[2];
+    double worst = 0;
+    const auto r = tfem::integrate_n_steps(stepper, z, 0.0, 0.02, 100000, [&](const auto& y, double) {
+      worst = std::fmax(worst, std::fabs(y[0] * y[3] - y[1] * y[2] - L0) / std::fabs(L0));
+    });
+    out = worst;
+    return r.ok();
+  };
+  tfem::newton_options o;
+  o.iteration = iteration_kind::fixed_point;
+  double eliminated = 0, full = 0;
+  ASSERT_TRUE(drift(tfem::cg_stepper<tfem_generated::kepler_k2_gauss_2_eliminated::scheme>(tfem_generated::kepler_k2_gauss_2_eliminated::scheme::parameters{}, o), eliminated));
+  ASSERT_TRUE(drift(tfem::cg_stepper<tfem_generated::kepler_k2_gauss_2::scheme>(tfem_generated::kepler_k2_gauss_2::scheme::parameters{}, o), full));
+  std::printf("Kepler e = 0.6 cG(2) gauss:2, fixed point, 1e5 steps of h = 0.02: max |L_n - L_0| / |L_0| = %.2e "
+              "eliminated, %.2e (q, p) form\n",
+              eliminated, full);
+  EXPECT_LE(full, 1e-13);
+  EXPECT_LE(eliminated, 1e-11);
 }
 
 TEST(Iterations, SameAnswerAsNewtonOnEveryShippedModel) {
