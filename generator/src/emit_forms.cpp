@@ -57,7 +57,9 @@ const char* nodal_mapping =
 }  // namespace
 
 void header_writer::stage_members() {
-  // --simd-stages: the same forms with the stage gradients from SIMD lanes (stage_lanes.hpp).
+  // --simd-stages: the same forms with the stage gradients from SIMD lanes (stage_lanes.hpp):
+  // the residual and the map reach them through tfem::forms::stage_gradients, the
+  // Gauss-Seidel sweep has its own lane version (two half sweeps of different kernels).
   const std::string lanes = o_.simd_stages ? "stage_lanes_" : "stage_";
   if (o_.simd_stages)
     out_ << "  // The k stage gradients G[m] = grad H(z_1 + Y_m) side by side in SIMD lanes; every form of\n"
@@ -65,9 +67,9 @@ void header_writer::stage_members() {
          << "  static int stage_gradients(const parameters& P, const double* z1, const double* y, double (*G)[n_state]) {\n"
          << "    return tfem::forms::stage_lanes_gradients<scheme>(P, z1, y, G);\n  }\n\n";
   out_ << "  // Residual in the stage increments y: R_l = Y_l - h sum_m a_lm Jmat grad H(z_1 + Y_m).\n"
-       << delegate("residual", "y", "R", lanes + "residual") << "\n"
+       << delegate("residual", "y", "R", "stage_residual") << "\n"
        << "  // Phi(Y)_l = h sum_m a_lm Jmat grad H(z_1 + Y_m): R = Y - Phi(Y) (S = identity).\n"
-       << delegate("fixed_point_map", "y", "phi", lanes + "fixed_point_map") << "\n";
+       << delegate("fixed_point_map", "y", "phi", "stage_fixed_point_map") << "\n";
   if (gauss_seidel())
     out_ << "  // The same fixed point swept Gauss-Seidel style (H = T(p) + V(q)): the p stages from the\n"
          << "  // current q stages, then the q stages from the new p stages.\n"

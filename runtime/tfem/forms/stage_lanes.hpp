@@ -69,26 +69,6 @@ TFEM_FORMS_INLINE int stage_lanes_gradients(const typename S::parameters& P, con
                                         [&](int m, int i, double v) { G[m][i] = v; });
 }
 
-// stage_residual with the gradients from the lanes.
-template <class S>
-TFEM_FORMS_INLINE int stage_lanes_residual(const typename S::parameters& P, const double* z1, const double* y,
-                                           double h, double* R) {
-  double G[S::n_quad][S::n_state];
-  if (const int fault = stage_lanes_gradients<S>(P, z1, y, G)) return fault;
-  stage_residual_from_gradients<S>(y, h, G, R);
-  return 0;
-}
-
-// stage_fixed_point_map with the gradients from the lanes.
-template <class S>
-TFEM_FORMS_INLINE int stage_lanes_fixed_point_map(const typename S::parameters& P, const double* z1,
-                                                  const double* y, double h, double* phi) {
-  double G[S::n_quad][S::n_state];
-  if (const int fault = stage_lanes_gradients<S>(P, z1, y, G)) return fault;
-  stage_map_from_gradients<S>(h, G, phi);
-  return 0;
-}
-
 // stage_gauss_seidel_map (H = T(p) + V(q)) with both halves' gradients from the lanes.
 template <class S>
 TFEM_FORMS_INLINE int stage_lanes_gauss_seidel_map(const typename S::parameters& P, const double* z1,
