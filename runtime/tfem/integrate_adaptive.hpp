@@ -35,7 +35,8 @@ struct step_tolerances {
 // The first step, and the first after a rejection, use the elementary rule; no growth
 // right after a rejection; a failed iteration retries with h fac_failed. h stays in
 // [h_min, h_max]; a step that would need less than h_min ends the integration with
-// step_size_too_small.
+// step_size_too_small, and so does an accepted step at h_min after which the controller
+// asks for less.
 struct step_size_control {
   double h_min = 0.0;  // 0: 1e-12 of the interval
   double h_max = std::numeric_limits<double>::infinity();
@@ -141,6 +142,16 @@ integrate_result integrate_adaptive(Stepper& stepper, typename Stepper::state_ty
     if (!detail::keep_going(observer, static_cast<const state_type&>(z), t, result)) return result;
     // The shortened last step says nothing about the step size the solution wants.
     if (!last) {
+      // An accepted step at h_min after which the controller asks for a smaller one: at the
+      // floor the estimate no longer falls with h (its rounding grows like eps |z| / h), so
+      // the run would creep on at h_min, 1e12 steps for the default floor (Pleiades, cG(6),
+      // tol 1e-11: steps of 3e-12 from t = 6.6e-5 on). It ends as a rejection at h_min does.
+      if (step <= h_min && step * factor < h_min) {
+        result.status = newton_status::step_size_too_small;
+        result.t_fail = t;
+        result.step_fail = result.steps + 1;
+        return result;
+      }
       h = std::clamp(step * factor, h_min, control.h_max);
       err_prev = std::fmax(err, 1e-10);
       h_prev = step;

@@ -37,7 +37,8 @@ endforeach()
 # The slopes for k = 5, 6 and discrete-gradient:N with N = k + 1 on the pendulum: fixed-point
 # headers only (the only iteration the correction has), which have no Hessian or tangent to
 # compile.
-foreach(case 5:discrete-gradient 6:discrete-gradient 1:discrete-gradient:2 2:discrete-gradient:3)
+# gauss:5 beside them: the same slope measured for the uncorrected rule.
+foreach(case 5:discrete-gradient 6:discrete-gradient 1:discrete-gradient:2 2:discrete-gradient:3 5:gauss:5)
   string(REPLACE ":" ";" parts "${case}")
   list(GET parts 0 k)
   list(SUBLIST parts 1 -1 rule)

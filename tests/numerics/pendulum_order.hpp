@@ -14,15 +14,35 @@
 
 namespace tfem_test {
 
+// q0: released at rest from q0 (default: the model file's q0 = pi/2).
 template <class S>
-double pendulum_end_error(double h) {
+double pendulum_end_error(double h, double T = 8.0, double q0 = NAN) {
   tfem::cg_stepper<S> stepper;
   typename tfem::cg_stepper<S>::state_type z;
   S::initial_state(stepper.parameters(), z.data());
-  const auto r = tfem::integrate_const(stepper, z, 0.0, 8.0, h, [](const auto&, double) {});
+  pendulum_exact exact;
+  if (!std::isnan(q0)) {
+    z[0] = exact.q0 = q0;
+    z[1] = 0.0;
+  }
+  const auto r = tfem::integrate_const(stepper, z, 0.0, T, h, [](const auto&, double) {});
   EXPECT_TRUE(r.ok()) << "h = " << h << ": " << r.message();
-  const pendulum_exact exact;
-  return std::fmax(std::fabs(z[0] - exact.q(8.0)), std::fabs(z[1] - exact.p(8.0)));
+  return std::fmax(std::fabs(z[0] - exact.q(T)), std::fabs(z[1] - exact.p(T)));
+}
+
+// The fitted slope of the end-point error at T over the steps hs (all of them).
+template <class S>
+double pendulum_order_at(const std::vector<double>& hs, double T, double q0) {
+  std::vector<double> y;
+  for (double h : hs) {
+    y.push_back(pendulum_end_error<S>(h, T, q0));
+    std::printf("  %s k = %d, q0 = %g, T = %g, h = %g: end-point error %.3g\n", S::quadrature_name, S::k, q0, T, h,
+                y.back());
+  }
+  const double s = fitted_slope(hs, y);
+  std::printf("%s k = %d, pendulum q0 = %g, T = %g: fitted end-point slope %.3f (h = %g .. %g)\n", S::quadrature_name,
+              S::k, q0, T, s, hs.front(), hs.back());
+  return s;
 }
 
 // The fitted slope over the steps whose error is above `plateau`; at least three of them.

@@ -156,6 +156,37 @@ TEST(Adaptive, MeaninglessArgumentsAreRefusedBeforeStepping) {
   EXPECT_EQ(observed, 0);
 }
 
+// A stepper whose error estimate stays at 0.95 of the tolerance whatever the step (as an
+// estimate dominated by rounding does at tiny steps): every step is accepted, and each asks
+// for a smaller one. Once h reaches h_min the run must end, not creep on at h_min (1e6
+// steps here; 1e12 for the default floor, which is how the Pleiades with cG(6), tol 1e-11,
+// ran for minutes). With the PI controller h falls by 0.907 per step: from 0.01 it reaches
+// 1e-6 after about 95 steps, at t ~ 0.1.
+struct constant_estimate_stepper {
+  using state_type = Eigen::Vector2d;
+  template <class Accept>
+  tfem::step_report try_step(state_type& z, double, double, Accept&& accept) {
+    const state_type z_end = z, estimate = state_type::Constant(0.95 * 1e-8 * (1.0 + 1.0));
+    tfem::step_report r;
+    r.committed = accept(z, z_end, estimate, 2);
+    return r;
+  }
+};
+
+TEST(Adaptive, AcceptedStepsPinnedAtTheFloorEndTheRun) {
+  constant_estimate_stepper stepper;
+  constant_estimate_stepper::state_type z(1.0, 1.0);
+  tfem::step_size_control control;
+  control.h_min = 1e-6;
+  const auto r = tfem::integrate_adaptive(stepper, z, 0.0, 1.0, 0.01, tfem::step_tolerances{1e-8, 1e-8},
+                                          [](const auto&, double) {}, control);
+  EXPECT_EQ(r.status, tfem::newton_status::step_size_too_small);
+  EXPECT_LT(r.steps, 200u);
+  EXPECT_GT(r.t_fail, 0.0);
+  std::printf("pinned at h_min: ended after %zu accepted steps at t = %.3g: %s\n", r.steps, r.t_fail,
+              r.message().c_str());
+}
+
 TEST(Adaptive, RejectedStepLeavesStateAndStepperAsTheyWere) {
   using S = tfem_generated::kepler_k2_gauss_2::scheme;
   tfem::cg_stepper<S> a, b;

@@ -25,6 +25,7 @@
 #include "dg_pendulum_k2_discrete_gradient_3.hpp"
 #include "dg_pendulum_k5_discrete_gradient.hpp"
 #include "dg_pendulum_k6_discrete_gradient.hpp"
+#include "dg_pendulum_k5_gauss_5.hpp"
 #include "pendulum_k1_discrete_gradient.hpp"
 #include "pendulum_k2_gauss_2.hpp"
 #include "dg_solar_system_k2.hpp"
@@ -68,6 +69,20 @@ TEST(EnergyExact, EndPointOrderIs2kForK1K5K6) {
   for (const int n : {32, 36, 40, 44, 50, 56, 64, 72, 80, 90, 100}) hs.push_back(8.0 / n);
   EXPECT_NEAR(tfem_test::pendulum_order<pendulum5>(hs, 1e-13), 10.0, 0.8);
   EXPECT_NEAR(tfem_test::pendulum_order<pendulum6>(hs, 1e-13), 12.0, 0.8);
+}
+
+// k = 5 in a setting where gauss:5 shows its order cleanly: a smaller swing (q0 = 0.5) over
+// a longer time (T = 80), h = 0.25 .. 0.1, every error above 3e-13. Measured: gauss:5 9.90,
+// discrete-gradient k = 5 9.14 (its error 0.54x gauss:5's at h = 0.25, 1.08x at h = 0.1: the
+// correction's share still grows as h falls); so the corrected rule is not yet in its
+// asymptotic range where gauss:5 is, and the fits above (10.59 at T = 8) say no more than
+// this. Asserted: gauss:5 within 0.2 of 10 (the setting is sound), the corrected rule within
+// 0.9 of 10 (a lost order would give about 8).
+TEST(EnergyExact, OrderK5BesideGaussInASmallerSwing) {
+  const std::vector<double> hs = {0.25, 0.2, 0.16, 0.125, 0.1};
+  EXPECT_NEAR(tfem_test::pendulum_order_at<tfem_generated::pendulum_k5_gauss_5_fixed_point::scheme>(hs, 80.0, 0.5), 10.0,
+              0.2);
+  EXPECT_NEAR(tfem_test::pendulum_order_at<pendulum5>(hs, 80.0, 0.5), 10.0, 0.9);
 }
 
 // discrete-gradient:N with N = k + 1 (cG(k) with N Gauss points, HBVM(k, N), corrected): the
