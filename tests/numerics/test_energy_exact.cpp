@@ -72,8 +72,8 @@ TEST(EnergyExact, EndPointOrderIs2kForK1K5K6) {
 }
 
 // k = 5 in a setting where gauss:5 shows its order cleanly: a smaller swing (q0 = 0.5) over
-// a longer time (T = 80), h = 0.25 .. 0.1, every error above 3e-13. Measured: gauss:5 9.90,
-// discrete-gradient k = 5 9.14 (its error 0.54x gauss:5's at h = 0.25, 1.08x at h = 0.1: the
+// a longer time (T = 80), h = 0.25 .. 0.1, every error above 3e-13. Measured: gauss:5 9.88,
+// discrete-gradient k = 5 9.20 (its error 0.54x gauss:5's at h = 0.25, 1.03x at h = 0.1: the
 // correction's share still grows as h falls); so the corrected rule is not yet in its
 // asymptotic range where gauss:5 is, and the fits above (10.59 at T = 8) say no more than
 // this. Asserted: gauss:5 within 0.2 of 10 (the setting is sound), the corrected rule within
